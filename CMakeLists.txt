@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.25)
+project(brake-gateway VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Real-time SocketCAN gateway doing closed-loop deceleration control for metro train brakes")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
+endif()
+
+include(GNUInstallDirs)
+include(CTest)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)            # Asio is header-only
+find_package(spdlog REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+# Warnings are errors in our own code only; third-party headers come in as SYSTEM.
+add_library(brake_warnings INTERFACE)
+target_compile_options(brake_warnings INTERFACE -Wall -Wextra -Werror -Wshadow -Wconversion -Wno-sign-conversion)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(BrakeVcanTest)
+
+add_subdirectory(proto)
+add_subdirectory(daemon)
+add_subdirectory(plant)
+add_subdirectory(systemd)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,87 @@
+#include "brake/proto/catalogue.hpp"
+
+#include <charconv>
+
+namespace brake::proto {
+
+std::optional<Address> find_address(std::uint32_t id, bool extended) noexcept {
+  if (extended) return std::nullopt;
+  for (const auto& m : kCatalogue) {
+    if (id >= m.base_id && id < m.base_id + m.instances())
+      return Address{&m, static_cast<std::uint8_t>(id - m.base_id)};
+  }
+  return std::nullopt;
+}
+
+const MessageSpec* find_message(std::string_view name) noexcept {
+  for (const auto& m : kCatalogue)
+    if (m.name == name) return &m;
+  return nullptr;
+}
+
+namespace {
+
+// Writes "<prefix>", "<prefix>_C<car>" or "<prefix>_C<car>B<bogie>" (1-based).
+std::size_t addressed_name(std::string_view prefix, Addressing addressing, std::size_t instance,
+                           std::span<char> out) noexcept {
+  std::size_t n = 0;
+  auto put = [&](std::string_view s) {
+    for (char c : s)
+      if (n < out.size()) out[n++] = c;
+  };
+  auto put_number = [&](std::size_t v) {
+    char buf[4];
+    auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+    put(std::string_view(buf, static_cast<std::size_t>(end - buf)));
+  };
+  put(prefix);
+  switch (addressing) {
+    case Addressing::single: break;
+    case Addressing::per_car:
+      put("_C");
+      put_number(instance + 1);
+      break;
+    case Addressing::per_bogie:
+      put("_C");
+      put_number(instance / kBogiesPerCar + 1);
+      put("B");
+      put_number(instance % kBogiesPerCar + 1);
+      break;
+  }
+  return n;
+}
+
+}  // namespace
+
+std::size_t instance_name(const MessageSpec& message, std::size_t instance, std::span<char> out) noexcept {
+  return addressed_name(message.name, message.addressing, instance, out);
+}
+
+std::size_t sender_node(const MessageSpec& message, std::size_t instance, std::span<char> out) noexcept {
+  switch (message.sender) {
+    case Sender::tcms: return addressed_name("Tcms", Addressing::single, 0, out);
+    case Sender::gateway: return addressed_name("Gateway", Addressing::single, 0, out);
+    case Sender::bogie_unit: return addressed_name("Bogie", message.addressing, instance, out);
+    case Sender::traction_unit: return addressed_name("Tcu", message.addressing, instance, out);
+  }
+  return 0;
+}
+
+std::optional<Address> find_instance(std::string_view name) noexcept {
+  for (const auto& m : kCatalogue) {
+    for (std::size_t i = 0; i < m.instances(); ++i) {
+      char buf[48];
+      const auto n = instance_name(m, i, buf);
+      if (std::string_view(buf, n) == name) return Address{&m, static_cast<std::uint8_t>(i)};
+    }
+  }
+  return std::nullopt;
+}
+
+std::optional<std::size_t> find_signal(const MessageSpec& message, std::string_view name) noexcept {
+  for (std::size_t i = 0; i < message.signals.size(); ++i)
+    if (message.signals[i].name == name) return i;
+  return std::nullopt;
+}
+
+}  // namespace brake::proto

@@ -1,0 +1,38 @@
+# Shared by scripts/test, scripts/demo and scripts/bench: install what is
+# missing (one apt-get update, then only the missing packages; silent when
+# nothing is), then configure and build into build/.
+
+project=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+build_dir=${BUILD_DIR:-$project/build}
+
+# Build and run-time needs, including the vcan VM harness (qemu, busybox,
+# can-utils, cpio) and the tools the tests drive (iproute2, systemd-analyze).
+brake_packages=(
+  build-essential cmake pkg-config git
+  libeigen3-dev libboost-dev libspdlog-dev libfmt-dev libgtest-dev libgmock-dev
+  libsystemd-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
+  qemu-system-x86 busybox-static can-utils cpio iproute2 systemd
+)
+
+install_missing() {
+  local missing=() p
+  for p in "$@"; do
+    dpkg-query -W -f='${Status}\n' "$p" 2>/dev/null | grep -q '^install ok installed$' || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  [ "$(id -u)" = 0 ] || { echo "missing packages: ${missing[*]} (run as root to install them)" >&2; return 1; }
+  echo "installing: ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+}
+
+build_project() {
+  cmake -S "$project" -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo "$@" >/dev/null
+  cmake --build "$build_dir" -j "$(nproc)"
+}
+
+# apt-cache (used by the VM harness to find Debian's kernel) needs package lists.
+ensure_apt_lists() {
+  [ -n "$(ls -A /var/lib/apt/lists 2>/dev/null | grep -v -e lock -e partial)" ] || apt-get update -qq
+}

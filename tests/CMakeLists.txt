@@ -1,0 +1,11 @@
+# Unit tests (label unit): pure code, no CAN, fast.
+add_executable(unit_tests
+  unit/crc8_test.cpp unit/e2e_test.cpp unit/codec_test.cpp unit/candump_test.cpp unit/dbc_test.cpp
+  unit/busload_test.cpp)
+target_link_libraries(unit_tests PRIVATE brake_proto brake_warnings GTest::gtest_main)
+target_compile_definitions(unit_tests PRIVATE BRAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(unit_tests PROPERTIES LABELS unit)
+
+# The VM harness itself: it boots its own VMs.
+add_test(NAME vm_harness COMMAND ${PROJECT_SOURCE_DIR}/tests/vm/harness_test.sh)
+set_tests_properties(vm_harness PROPERTIES LABELS vcan RESOURCE_LOCK vm TIMEOUT 400)
