@@ -9,3 +9,8 @@ gtest_discover_tests(unit_tests PROPERTIES LABELS unit)
 # The VM harness itself: it boots its own VMs.
 add_test(NAME vm_harness COMMAND ${PROJECT_SOURCE_DIR}/tests/vm/harness_test.sh)
 set_tests_properties(vm_harness PROPERTIES LABELS vcan RESOURCE_LOCK vm TIMEOUT 400)
+
+# vcan tests (label vcan): one VM boot runs a whole test binary.
+add_executable(socketcan_vcan_tests vcan/socketcan_test.cpp)
+target_link_libraries(socketcan_vcan_tests PRIVATE brake_socketcan brake_warnings GTest::gtest_main)
+add_vcan_test(NAME socketcan_vcan COMMAND $<TARGET_FILE:socketcan_vcan_tests>)
