@@ -1,1 +1,2 @@
+add_subdirectory(control)
 add_subdirectory(socketcan)

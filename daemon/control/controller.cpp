@@ -1,0 +1,286 @@
+#include "brake/control/controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace brake::control {
+namespace {
+
+double finite_or(double v, double fallback) { return std::isfinite(v) ? v : fallback; }
+
+}  // namespace
+
+Controller::Controller(const Config& config)
+    : config_(config),
+      dt_(config.control.period_s),
+      estimator_(config.control.lambda_per_s),
+      reference_(config.control.reference_decel_limit_mps2, config.control.reference_accel_limit_mps2,
+                 config.control.measured_decel_tau_s) {
+  const auto errors = validate(config);
+  if (!errors.empty()) throw std::invalid_argument("invalid configuration: " + errors.front());
+  // Where a computed pressure is not finite, the bogie gets its AW3 full-service pressure.
+  const auto& t = config_.train;
+  double max_decel = 0;
+  for (const auto& p : t.full_service_decel.points()) max_decel = std::max(max_decel, p.y);
+  for (std::size_t b = 0; b < t.bogie_count(); ++b) {
+    const auto& car = t.cars[b / kBogiesPerCar];
+    const double force = 0.5 * (car.tare_mass_kg + car.aw3_payload_kg) * (1 + car.rotating_mass_factor) * max_decel;
+    const auto& e = t.brake;
+    const double k = e.cylinders_per_bogie * e.brake_ratio * e.efficiency * bogie_friction(b);
+    fallback_pressure_pa_[b] = std::min(t.max_cylinder_pressure_pa, (force / k + e.spring_force_n) / e.cylinder_area_m2);
+  }
+}
+
+double Controller::bogie_friction(std::size_t bogie) const noexcept {
+  const auto& e = config_.train.brake;
+  return config_.train.cars[bogie / kBogiesPerCar].motor ? e.preset_friction_motor : e.preset_friction_trailer;
+}
+
+Controller::Masses Controller::masses(const Inputs& in, Faults& faults) const noexcept {
+  const auto& t = config_.train;
+  Masses m;
+  for (std::size_t b = 0; b < t.bogie_count(); ++b) {
+    const auto& car = t.cars[b / kBogiesPerCar];
+    const auto& bogie = in.bogies[b];
+    // Loss of a load signal assumes AW3: the braking force must never be short.
+    double load = 1.0;
+    if (bogie.load_valid && std::isfinite(bogie.load_pressure_pa)) {
+      load = (bogie.load_pressure_pa - t.load.air_spring_aw0_pa) / (t.load.air_spring_aw3_pa - t.load.air_spring_aw0_pa);
+      load = std::clamp(load, 0.0, 1.2);
+    } else {
+      faults.load_stale = true;
+    }
+    m.static_kg[b] = 0.5 * (car.tare_mass_kg + load * car.aw3_payload_kg);
+    m.static_total_kg += m.static_kg[b];
+    m.equivalent_total_kg += m.static_kg[b] * (1 + car.rotating_mass_factor);
+  }
+  return m;
+}
+
+double Controller::commanded_decel(const CommandInput& cmd, double speed) const noexcept {
+  const auto& t = config_.train;
+  switch (cmd.demand) {
+    case Demand::release: return 0;
+    case Demand::service: return std::clamp(cmd.service_level, 0.0, 1.0) * t.full_service_decel(speed);
+    case Demand::fast: return t.fast_decel_mps2;
+    case Demand::emergency: return t.emergency_decel_mps2;
+    case Demand::ato: return std::clamp(finite_or(cmd.ato_target_mps2, 0.0), 0.0, t.fast_decel_mps2);
+  }
+  return 0;
+}
+
+double Controller::nominal_force(const Inputs& in, bool& pressures_ok, bool& ed_ok) const noexcept {
+  const auto& t = config_.train;
+  const auto& e = t.brake;
+  double force = 0;
+  pressures_ok = true;
+  ed_ok = true;
+  for (std::size_t b = 0; b < t.bogie_count(); ++b) {
+    const auto& bogie = in.bogies[b];
+    if (!bogie.pressure_valid || !std::isfinite(bogie.cylinder_pressure_pa)) {
+      pressures_ok = false;
+      continue;
+    }
+    const double per_cylinder = std::max(0.0, bogie.cylinder_pressure_pa * e.cylinder_area_m2 - e.spring_force_n);
+    force += e.cylinders_per_bogie * per_cylinder * e.brake_ratio * e.efficiency * bogie_friction(b);
+  }
+  for (std::size_t c = 0; c < t.car_count; ++c) {
+    if (!t.cars[c].motor) continue;
+    if (!in.ed[c].valid || !std::isfinite(in.ed[c].achieved_n)) {
+      ed_ok = false;
+      continue;
+    }
+    force += std::max(0.0, in.ed[c].achieved_n);
+  }
+  return force;
+}
+
+// Paper section 4: beta_hat = 0 without command and in emergency; applied only
+// after the delay; while any axle slides it may rise or hold, never fall; and
+// beta_hat_final moves only when beta_hat leaves the dead zone around it.
+double Controller::disturbance_correction(bool braking, bool usable, bool sliding, double speed,
+                                          double nominal_decel) noexcept {
+  const auto& k = config_.control;
+  if (!braking || !usable) {
+    estimating_ = false;
+    braking_time_s_ = 0;
+    beta_hat_ = beta_saturated_ = beta_final_ = 0;
+    return 0;
+  }
+  if (!estimating_) {
+    estimator_.reset(speed, nominal_decel);
+    estimating_ = true;
+    braking_time_s_ = 0;
+    beta_hat_ = 0;
+  } else {
+    beta_hat_ = estimator_.update(speed, nominal_decel, dt_);
+    braking_time_s_ += dt_;
+  }
+  if (braking_time_s_ < k.delay_s) {
+    beta_saturated_ = beta_hat_;
+    beta_final_ = 0;
+    return 0;
+  }
+  beta_saturated_ = sliding ? std::max(beta_hat_, beta_saturated_) : beta_hat_;
+  if (std::abs(beta_saturated_ - beta_final_) > k.dead_zone_mps2) beta_final_ = beta_saturated_;
+  beta_final_ = std::clamp(beta_final_, -k.beta_limit_mps2, k.beta_limit_mps2);
+  return beta_final_;
+}
+
+// The classic alternative: PI on the deceleration error, integrating only
+// after the same delay, clamped, and never winding up into a slide.
+double Controller::pi_correction(bool braking, bool sliding, double target, double measured) noexcept {
+  const auto& k = config_.control;
+  if (!braking || braking_time_s_ < k.delay_s) {
+    pi_integral_ = 0;
+    return 0;
+  }
+  const double error = target - measured;
+  const double unclamped = k.pi_kp * error + pi_integral_;
+  const bool at_limit = std::abs(unclamped) >= k.pi_limit_mps2 && error * unclamped > 0;
+  if (!at_limit && !(sliding && error > 0)) pi_integral_ += k.pi_ki * error * dt_;
+  pi_integral_ = std::clamp(pi_integral_, -k.pi_limit_mps2, k.pi_limit_mps2);
+  return std::clamp(k.pi_kp * error + pi_integral_, -k.pi_limit_mps2, k.pi_limit_mps2);
+}
+
+void Controller::blend(const Inputs& in, double target_force, const Masses& m, double speed, bool speed_ok) noexcept {
+  const auto& t = config_.train;
+  const auto& e = t.brake;
+  auto& faults = out_.status.faults;
+  const bool emergency = out_.emergency;
+
+  // ED first, on motor cars, up to what ED can give at this speed; EP fills
+  // whatever ED does not achieve (lag, fade-out, faults).
+  std::array<double, kMaxCars> capability{};
+  double capability_total = 0, achieved_total = 0;
+  for (std::size_t c = 0; c < t.car_count; ++c) {
+    const auto& ed = in.ed[c];
+    if (!t.cars[c].motor || !ed.valid) continue;
+    achieved_total += std::max(0.0, finite_or(ed.achieved_n, 0.0));
+    if (emergency || ed.fault || !speed_ok) continue;
+    capability[c] = std::max(0.0, std::min(t.ed_capability_per_motor_car(speed), finite_or(ed.available_n, 0.0)));
+    capability_total += capability[c];
+  }
+  const double ed_total = std::min(target_force, capability_total);
+  for (std::size_t c = 0; c < kMaxCars; ++c)
+    out_.ed_request_n[c] = capability_total > 0 ? ed_total * capability[c] / capability_total : 0.0;
+  const double ep_total = std::max(0.0, target_force - (emergency ? 0.0 : achieved_total));
+
+  // EP over bogies in proportion to their load, then force to pressure by inverting Eq. (3).
+  for (std::size_t b = 0; b < kMaxBogies; ++b) {
+    double pressure = 0;
+    if (b < t.bogie_count()) {
+      const std::size_t car = b / kBogiesPerCar;
+      double force = ep_total * m.static_kg[b] / m.static_total_kg;
+      const double adhesion_limit =
+          std::max(0.0, t.design_adhesion * m.static_kg[b] * kGravity - 0.5 * out_.ed_request_n[car]);
+      if (force > adhesion_limit) {
+        force = adhesion_limit;
+        faults.output_limited = true;
+      }
+      const double k = e.cylinders_per_bogie * e.brake_ratio * e.efficiency * bogie_friction(b);
+      pressure = force > 0 ? (force / k + e.spring_force_n) / e.cylinder_area_m2 : 0.0;
+      if (!std::isfinite(pressure)) {
+        pressure = fallback_pressure_pa_[b];
+        faults.output_limited = true;
+      }
+      if (pressure > t.max_cylinder_pressure_pa) {
+        pressure = t.max_cylinder_pressure_pa;
+        faults.output_limited = true;
+      }
+      if (!emergency) {
+        const double step = t.pressure_rate_limit_pa_per_s * dt_;
+        const double last = out_.target_pressure_pa[b];
+        pressure = std::clamp(pressure, last - step, last + step);
+      }
+    }
+    out_.target_pressure_pa[b] = std::clamp(pressure, 0.0, t.max_cylinder_pressure_pa);
+  }
+}
+
+const Outputs& Controller::step(const Inputs& in) noexcept {
+  const auto& t = config_.train;
+  const auto& k = config_.control;
+  Status& s = out_.status;
+  s.faults = {};
+
+  // Loss of command means brake: a stale command is full-service braking.
+  CommandInput cmd = in.command;
+  if (!cmd.valid) {
+    s.faults.command_stale = true;
+    cmd = {.demand = Demand::service, .service_level = 1.0, .ato_target_mps2 = 0, .emergency_traction = false,
+           .valid = true};
+  }
+
+  std::array<AxleReading, kMaxBogies * kAxlesPerBogie> axles{};
+  std::size_t n_axles = 0;
+  bool sliding = false;
+  for (std::size_t b = 0; b < t.bogie_count(); ++b) {
+    const auto& bogie = in.bogies[b];
+    if (!bogie.speed_valid) {
+      s.faults.speed_stale = true;
+      continue;
+    }
+    for (std::size_t a = 0; a < kAxlesPerBogie; ++a) {
+      axles[n_axles++] = {bogie.axle_speed_mps[a], bogie.sliding[a]};
+      sliding = sliding || bogie.sliding[a];
+    }
+  }
+  const bool speed_ok = reference_.update(std::span(axles.data(), n_axles), dt_) && !s.faults.speed_stale;
+  const double speed = reference_.speed_mps();
+
+  const Masses m = masses(in, s.faults);
+  bool pressures_ok = true, ed_ok = true;
+  const double nominal = nominal_force(in, pressures_ok, ed_ok);
+  s.faults.pressure_stale = !pressures_ok;
+  s.faults.ed_stale = !ed_ok;
+
+  const bool emergency = cmd.demand == Demand::emergency;
+  const bool braking = cmd.demand != Demand::release && !cmd.emergency_traction;
+  out_.emergency = emergency;
+
+  const double commanded = commanded_decel(cmd, speed);
+  if (emergency) {
+    target_decel_ = commanded;  // emergency: the nominal emergency force, at once
+  } else {
+    const double step = t.jerk_limit_mps3 * dt_;
+    target_decel_ = std::clamp(commanded, target_decel_ - step, target_decel_ + step);
+  }
+
+  // The estimator runs whenever the train brakes (beta_hat shows in every mode);
+  // the mode decides whether its output is applied.
+  const bool usable = speed_ok && pressures_ok && ed_ok;
+  const double beta = disturbance_correction(braking && !emergency, usable, sliding, speed, nominal / m.equivalent_total_kg);
+  double correction = 0;  // m/s^2 added to the target deceleration
+  Mode mode = k.mode;
+  s.degraded = false;
+  if (k.mode == Mode::decel) {
+    if (!usable && braking && !emergency) s.degraded = true;
+    correction = -beta;
+  } else if (k.mode == Mode::pi) {
+    if (!speed_ok && braking && !emergency) s.degraded = true;
+    correction = speed_ok ? pi_correction(braking && !emergency, sliding, target_decel_, reference_.decel_mps2())
+                          : 0.0;
+  }
+  if (s.degraded) mode = Mode::nominal;
+
+  const double decel = braking ? std::max(0.0, target_decel_ + correction) : 0.0;
+  const double force = emergency ? m.equivalent_total_kg * t.emergency_decel_mps2 : m.equivalent_total_kg * decel;
+  blend(in, braking ? finite_or(force, 0.0) : 0.0, m, speed, speed_ok);
+
+  s.mode = mode;
+  s.brake_active = braking;
+  s.emergency = emergency;
+  s.beta_hat = beta_hat_;
+  s.beta_hat_final = (k.mode == Mode::decel) ? beta_final_ : 0.0;
+  s.target_decel_mps2 = target_decel_;
+  s.measured_decel_mps2 = reference_.decel_mps2();
+  s.reference_speed_mps = speed;
+  s.nominal_mass_kg = m.equivalent_total_kg;
+  s.nominal_force_n = nominal;
+  s.target_force_n = braking ? force : 0.0;
+  return out_;
+}
+
+}  // namespace brake::control

@@ -1,0 +1,116 @@
+#pragma once
+// The train-level braking-force management of the master EBCU: one step per
+// control period, from an input snapshot to target pressures and ED requests.
+// Pure: no I/O, no clock, no heap after construction, deterministic.
+#include <array>
+#include <cstdint>
+
+#include "brake/control/beta_estimator.hpp"
+#include "brake/control/reference_speed.hpp"
+#include "brake/control/train_config.hpp"
+
+namespace brake::control {
+
+enum class Demand : std::uint8_t { release, service, fast, emergency, ato };
+
+struct CommandInput {
+  Demand demand = Demand::release;
+  double service_level = 0;  // 0..1 of full service
+  double ato_target_mps2 = 0;
+  bool emergency_traction = false;
+  bool valid = false;        // false: stale or never received -> full-service braking
+};
+
+struct BogieInput {
+  std::array<double, kAxlesPerBogie> axle_speed_mps{};
+  std::array<bool, kAxlesPerBogie> sliding{};
+  double cylinder_pressure_pa = 0;
+  double load_pressure_pa = 0;
+  bool speed_valid = false;
+  bool pressure_valid = false;
+  bool load_valid = false;
+};
+
+struct EdInput {
+  double achieved_n = 0;
+  double available_n = 0;
+  bool fault = false;
+  bool valid = false;
+};
+
+struct Inputs {
+  CommandInput command;
+  std::array<BogieInput, kMaxBogies> bogies{};
+  std::array<EdInput, kMaxCars> ed{};
+};
+
+struct Faults {
+  bool command_stale = false;
+  bool speed_stale = false;
+  bool pressure_stale = false;
+  bool load_stale = false;
+  bool ed_stale = false;
+  bool output_limited = false;  // a pressure hit p_max or the adhesion limit, or a non-finite value was replaced
+};
+
+struct Status {
+  Mode mode = Mode::nominal;  // effective mode this period
+  bool degraded = false;      // configured mode not available this period
+  bool brake_active = false;
+  bool emergency = false;
+  double beta_hat = 0;
+  double beta_hat_final = 0;
+  double target_decel_mps2 = 0;    // after the jerk limit
+  double measured_decel_mps2 = 0;
+  double reference_speed_mps = 0;
+  double nominal_mass_kg = 0;      // including rotating mass
+  double nominal_force_n = 0;      // F_B_nom from feedback, Eq. (3)
+  double target_force_n = 0;
+  Faults faults;
+};
+
+struct Outputs {
+  std::array<double, kMaxBogies> target_pressure_pa{};
+  std::array<double, kMaxCars> ed_request_n{};
+  bool emergency = false;
+  Status status;
+};
+
+class Controller {
+ public:
+  explicit Controller(const Config& config);  // throws std::invalid_argument on an invalid config
+  const Outputs& step(const Inputs& in) noexcept;
+  const Config& config() const noexcept { return config_; }
+  const Outputs& outputs() const noexcept { return out_; }
+
+ private:
+  struct Masses {
+    std::array<double, kMaxBogies> static_kg{};
+    double static_total_kg = 0;
+    double equivalent_total_kg = 0;
+  };
+  Masses masses(const Inputs& in, Faults& faults) const noexcept;
+  double commanded_decel(const CommandInput& cmd, double speed) const noexcept;
+  double nominal_force(const Inputs& in, bool& pressures_ok, bool& ed_ok) const noexcept;
+  double disturbance_correction(bool braking, bool usable, bool sliding, double speed,
+                                double nominal_decel) noexcept;
+  double pi_correction(bool braking, bool sliding, double target, double measured) noexcept;
+  void blend(const Inputs& in, double target_force, const Masses& m, double speed, bool speed_ok) noexcept;
+  double bogie_friction(std::size_t bogie) const noexcept;
+
+  Config config_;
+  double dt_;
+  BetaEstimator estimator_;
+  ReferenceSpeed reference_;
+  bool estimating_ = false;
+  double braking_time_s_ = 0;
+  double beta_hat_ = 0;
+  double beta_saturated_ = 0;
+  double beta_final_ = 0;
+  double pi_integral_ = 0;
+  double target_decel_ = 0;
+  std::array<double, kMaxBogies> fallback_pressure_pa_{};
+  Outputs out_;
+};
+
+}  // namespace brake::control

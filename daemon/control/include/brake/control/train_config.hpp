@@ -1,0 +1,97 @@
+#pragma once
+// Everything the braking-force management knows about the train and its own
+// tuning. SI units throughout; the paper's test train is the default.
+#include <array>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "brake/control/curve.hpp"
+
+namespace brake::control {
+
+inline constexpr std::size_t kMaxCars = 8;
+inline constexpr std::size_t kBogiesPerCar = 2;
+inline constexpr std::size_t kAxlesPerBogie = 2;
+inline constexpr std::size_t kMaxBogies = kMaxCars * kBogiesPerCar;
+inline constexpr double kGravity = 9.80665;
+
+enum class Mode : unsigned char { nominal, decel, pi };
+
+struct CarConfig {
+  bool motor = false;
+  double tare_mass_kg = 0;
+  double aw3_payload_kg = 0;  // passenger mass at AW3 (crush load)
+  double rotating_mass_factor = 0;
+};
+
+// Eq. (3): F = sum_j (p_j*A - F_s) * delta * eta * f_j
+struct BrakeEquipment {
+  int cylinders_per_bogie = 4;
+  double cylinder_area_m2 = 0.025;
+  double spring_force_n = 1500;
+  double brake_ratio = 2.5;  // delta
+  double efficiency = 0.9;   // eta
+  double preset_friction_motor = 0.34;
+  double preset_friction_trailer = 0.36;
+};
+
+// Air-spring pressure of one bogie at AW0 and at AW3; linear in between.
+struct LoadSensing {
+  double air_spring_aw0_pa = 300e3;
+  double air_spring_aw3_pa = 500e3;
+};
+
+struct TrainConfig {
+  std::array<CarConfig, kMaxCars> cars{};
+  std::size_t car_count = 0;
+  BrakeEquipment brake;
+  LoadSensing load;
+  Curve full_service_decel;             // x: speed m/s, y: deceleration m/s^2 (Table 1)
+  double fast_decel_mps2 = 1.2;
+  double emergency_decel_mps2 = 1.2;
+  Curve ed_capability_per_motor_car;    // x: speed m/s, y: force N
+  double max_cylinder_pressure_pa = 600e3;
+  double jerk_limit_mps3 = 1.0;         // on the target deceleration (not in emergency)
+  double pressure_rate_limit_pa_per_s = 1.5e6;
+  double design_adhesion = 0.16;        // EP+ED per bogie never above this * static load
+
+  std::size_t bogie_count() const { return car_count * kBogiesPerCar; }
+  std::size_t motor_count() const;
+};
+
+struct ControlConfig {
+  Mode mode = Mode::decel;
+  double period_s = 0.010;
+  // Paper section 3 and 4.
+  double lambda_per_s = 1.0;        // estimator cut-off (not given in the paper; see README)
+  double delay_s = 4.0;             // beta_hat applied only from 4 s after brake initiation
+  double dead_zone_mps2 = 0.05;     // c0
+  double beta_limit_mps2 = 1.0;     // |beta_hat_final| bound: a failed sensor cannot ask for unlimited force
+  // The PI deceleration-feedback reference (Nankyo et al., the paper's [6-8]).
+  double pi_kp = 0.5;
+  double pi_ki = 0.4;               // 1/s
+  double pi_limit_mps2 = 1.0;       // bound of the PI correction (anti-windup clamp)
+  // Measured deceleration and reference speed.
+  double measured_decel_tau_s = 0.3;
+  double reference_decel_limit_mps2 = 2.0;  // the reference may not fall faster: sliding axles read low
+  double reference_accel_limit_mps2 = 1.5;
+};
+
+struct Config {
+  TrainConfig train;
+  ControlConfig control;
+};
+
+// The paper's test train: 1 motor car + 1 trailer, Table 1 curves, preset
+// friction 0.34 (motor) / 0.36 (trailer). Masses and brake rigging are not in
+// the paper; ours are those of a typical B-type metro car (README).
+Config paper_test_train();
+
+// Table 1, full-service braking, as a curve over speed in m/s.
+Curve table1_full_service();
+
+// Problems as "key: what is wrong"; empty when the configuration is usable.
+std::vector<std::string> validate(const Config& config);
+
+}  // namespace brake::control

@@ -1,0 +1,94 @@
+#include "brake/control/train_config.hpp"
+
+#include <cmath>
+
+namespace brake::control {
+namespace {
+constexpr double kmh(double v) { return v / 3.6; }
+}  // namespace
+
+std::size_t TrainConfig::motor_count() const {
+  std::size_t n = 0;
+  for (std::size_t c = 0; c < car_count; ++c) n += cars[c].motor ? 1 : 0;
+  return n;
+}
+
+Curve table1_full_service() {
+  // 0-5 km/h: 0.9391; 5-20: 0.015727 v + 0.8605; 20-80: 1.175; 80-140: 1.5217 - 0.004333 v.
+  return Curve{{kmh(0), 0.9391},
+               {kmh(5), 0.015727 * 5 + 0.8605},
+               {kmh(20), 0.015727 * 20 + 0.8605},
+               {kmh(80), 1.5217 - 0.004333 * 80},
+               {kmh(140), 1.5217 - 0.004333 * 140}};
+}
+
+Config paper_test_train() {
+  Config c;
+  auto& t = c.train;
+  t.car_count = 2;
+  t.cars[0] = {.motor = true, .tare_mass_kg = 38000, .aw3_payload_kg = 10000, .rotating_mass_factor = 0.10};
+  t.cars[1] = {.motor = false, .tare_mass_kg = 34000, .aw3_payload_kg = 10000, .rotating_mass_factor = 0.06};
+  t.full_service_decel = table1_full_service();
+  // 70 kN per motor car up to 70 km/h, constant power above, fading out below 8 km/h.
+  t.ed_capability_per_motor_car = Curve{{kmh(3), 0},      {kmh(8), 70e3},      {kmh(70), 70e3},
+                                        {kmh(90), 54.4e3}, {kmh(110), 44.5e3}, {kmh(140), 35e3}};
+  return c;
+}
+
+std::vector<std::string> validate(const Config& config) {
+  std::vector<std::string> errors;
+  auto require = [&](bool ok, const char* key, const char* what) {
+    if (!ok) errors.push_back(std::string(key) + ": " + what);
+  };
+  const auto& t = config.train;
+  const auto& k = config.control;
+  require(t.car_count >= 1 && t.car_count <= kMaxCars, "train.cars", "1 to 8 cars");
+  for (std::size_t i = 0; i < t.car_count && i < kMaxCars; ++i) {
+    require(t.cars[i].tare_mass_kg > 1000 && t.cars[i].tare_mass_kg < 200e3, "train.cars.tare_mass_kg",
+            "between 1 t and 200 t");
+    require(t.cars[i].aw3_payload_kg >= 0 && t.cars[i].aw3_payload_kg < 100e3, "train.cars.aw3_payload_kg",
+            "between 0 and 100 t");
+    require(t.cars[i].rotating_mass_factor >= 0 && t.cars[i].rotating_mass_factor < 0.5,
+            "train.cars.rotating_mass_factor", "between 0 and 0.5");
+  }
+  const auto& b = t.brake;
+  require(b.cylinders_per_bogie >= 1 && b.cylinders_per_bogie <= 8, "brake.cylinders_per_bogie", "1 to 8");
+  require(b.cylinder_area_m2 > 0 && b.cylinder_area_m2 < 0.2, "brake.cylinder_area_m2", "between 0 and 0.2 m^2");
+  require(b.spring_force_n >= 0 && b.spring_force_n < b.cylinder_area_m2 * t.max_cylinder_pressure_pa,
+          "brake.spring_force_n", "non-negative and below the force of the maximum pressure");
+  require(b.brake_ratio > 0 && b.brake_ratio < 20, "brake.brake_ratio", "between 0 and 20");
+  require(b.efficiency > 0 && b.efficiency <= 1, "brake.efficiency", "in (0, 1]");
+  require(b.preset_friction_motor > 0.05 && b.preset_friction_motor < 1, "brake.preset_friction_motor",
+          "between 0.05 and 1");
+  require(b.preset_friction_trailer > 0.05 && b.preset_friction_trailer < 1, "brake.preset_friction_trailer",
+          "between 0.05 and 1");
+  require(t.load.air_spring_aw3_pa > t.load.air_spring_aw0_pa && t.load.air_spring_aw0_pa > 0,
+          "load.air_spring_aw3_pa", "above air_spring_aw0_pa, both positive");
+  require(!t.full_service_decel.empty(), "curves.full_service", "at least one point");
+  for (const auto& p : t.full_service_decel.points())
+    require(p.y > 0 && p.y <= 2.0, "curves.full_service", "decelerations in (0, 2] m/s^2");
+  require(t.fast_decel_mps2 > 0 && t.fast_decel_mps2 <= 2.0, "curves.fast_decel_mps2", "in (0, 2]");
+  require(t.emergency_decel_mps2 > 0 && t.emergency_decel_mps2 <= 2.0, "curves.emergency_decel_mps2", "in (0, 2]");
+  for (const auto& p : t.ed_capability_per_motor_car.points())
+    require(p.y >= 0 && p.y <= 400e3, "curves.ed_capability", "forces in [0, 400] kN");
+  require(t.max_cylinder_pressure_pa > 0 && t.max_cylinder_pressure_pa <= 1000e3, "limits.max_cylinder_pressure_kpa",
+          "in (0, 1000] kPa");
+  require(t.jerk_limit_mps3 > 0, "limits.jerk_limit_mps3", "positive");
+  require(t.pressure_rate_limit_pa_per_s > 0, "limits.pressure_rate_limit_kpa_per_s", "positive");
+  require(t.design_adhesion > 0 && t.design_adhesion < 0.5, "limits.design_adhesion", "in (0, 0.5)");
+  require(k.period_s >= 0.001 && k.period_s <= 0.1, "control.period_ms", "1 to 100 ms");
+  require(k.lambda_per_s > 0 && k.lambda_per_s < 0.5 / k.period_s, "control.lambda_per_s",
+          "positive and well below the sampling rate");
+  require(k.delay_s >= 0 && k.delay_s < 60, "control.delay_s", "0 to 60 s");
+  require(k.dead_zone_mps2 >= 0 && k.dead_zone_mps2 < 0.5, "control.dead_zone_mps2", "0 to 0.5 m/s^2");
+  require(k.beta_limit_mps2 > 0 && k.beta_limit_mps2 <= 2, "control.beta_limit_mps2", "in (0, 2] m/s^2");
+  require(k.pi_kp >= 0 && k.pi_ki >= 0, "control.pi_kp", "PI gains non-negative");
+  require(k.pi_limit_mps2 > 0 && k.pi_limit_mps2 <= 2, "control.pi_limit_mps2", "in (0, 2] m/s^2");
+  require(k.measured_decel_tau_s > 0, "control.measured_decel_tau_s", "positive");
+  require(k.reference_decel_limit_mps2 > t.emergency_decel_mps2, "control.reference_decel_limit_mps2",
+          "above the emergency deceleration");
+  require(k.reference_accel_limit_mps2 > 0, "control.reference_accel_limit_mps2", "positive");
+  return errors;
+}
+
+}  // namespace brake::control

@@ -1,0 +1,307 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "alloc_counter.hpp"
+#include "brake/control/controller.hpp"
+
+namespace bc = brake::control;
+
+namespace {
+
+// A point-mass train inside the test: cylinder pressure follows the target
+// with a first-order lag, force by Eq. (3) with the *true* friction, no
+// resistance. Enough to check the closed loop without the plant.
+struct PointMassLoop {
+  bc::Config config = bc::paper_test_train();
+  double true_friction_motor = 0.34;
+  double true_friction_trailer = 0.36;
+  double speed = 22.2;  // 80 km/h
+  double decel = 0;
+  double time = 0;
+  std::array<double, bc::kMaxBogies> pressure{};
+  bc::CommandInput command{.demand = bc::Demand::service, .service_level = 1.0, .ato_target_mps2 = 0,
+                           .emergency_traction = false, .valid = true};
+  bool sliding = false;
+
+  double mass_equivalent() const {
+    double m = 0;
+    for (std::size_t c = 0; c < config.train.car_count; ++c) {
+      const auto& car = config.train.cars[c];
+      m += (car.tare_mass_kg + car.aw3_payload_kg) * (1 + car.rotating_mass_factor);
+    }
+    return m;
+  }
+
+  bc::Inputs inputs() const {
+    bc::Inputs in;
+    in.command = command;
+    for (std::size_t b = 0; b < config.train.bogie_count(); ++b) {
+      auto& bogie = in.bogies[b];
+      bogie.axle_speed_mps = {speed, speed};
+      bogie.sliding = {sliding, false};
+      bogie.cylinder_pressure_pa = pressure[b];
+      bogie.load_pressure_pa = config.train.load.air_spring_aw3_pa;
+      bogie.speed_valid = bogie.pressure_valid = bogie.load_valid = true;
+    }
+    for (std::size_t c = 0; c < config.train.car_count; ++c) in.ed[c] = {0, 0, false, true};  // pure pneumatic
+    return in;
+  }
+
+  void advance(const bc::Outputs& out) {
+    const double dt = config.control.period_s;
+    const auto& e = config.train.brake;
+    double force = 0;
+    for (std::size_t b = 0; b < config.train.bogie_count(); ++b) {
+      pressure[b] += (out.target_pressure_pa[b] - pressure[b]) * (1 - std::exp(-dt / 0.3));
+      const double f = config.train.cars[b / 2].motor ? true_friction_motor : true_friction_trailer;
+      force += e.cylinders_per_bogie * std::max(0.0, pressure[b] * e.cylinder_area_m2 - e.spring_force_n) *
+               e.brake_ratio * e.efficiency * f;
+    }
+    decel = speed > 0 ? force / mass_equivalent() : 0;
+    speed = std::max(0.0, speed - decel * dt);
+    time += dt;
+  }
+};
+
+struct Trace {
+  double mean_error = 0;  // actual - target, from 8 s after initiation while above 20 km/h
+};
+
+Trace run(PointMassLoop& loop, bc::Mode mode) {
+  loop.config.control.mode = mode;
+  bc::Controller controller(loop.config);
+  double sum = 0;
+  int n = 0;
+  while (loop.speed > 20 / 3.6) {
+    const auto& out = controller.step(loop.inputs());
+    loop.advance(out);
+    if (loop.time >= 8) {
+      sum += loop.decel - out.status.target_decel_mps2;
+      ++n;
+    }
+  }
+  EXPECT_GT(n, 100);
+  return {sum / n};
+}
+
+}  // namespace
+
+TEST(Controller, WithoutDisturbanceBothModesCommandTheSamePressures) {
+  PointMassLoop a, b;
+  a.config.control.mode = bc::Mode::nominal;
+  b.config.control.mode = bc::Mode::decel;
+  bc::Controller nominal(a.config), decel(b.config);
+  while (a.speed > 20 / 3.6) {
+    const auto& oa = nominal.step(a.inputs());
+    const auto& ob = decel.step(b.inputs());
+    for (std::size_t i = 0; i < 4; ++i) ASSERT_NEAR(oa.target_pressure_pa[i], ob.target_pressure_pa[i], 1.0) << a.time;
+    EXPECT_LT(std::abs(ob.status.beta_hat), 0.01);
+    a.advance(oa);
+    b.advance(ob);
+  }
+  EXPECT_NEAR(a.decel, 1.175, 0.01);
+}
+
+TEST(Controller, Friction05DecelConvergesToTargetNominalDoesNot) {
+  PointMassLoop nominal, decel;
+  for (auto* loop : {&nominal, &decel}) loop->true_friction_motor = loop->true_friction_trailer = 0.5;
+  const auto n = run(nominal, bc::Mode::nominal);
+  const auto d = run(decel, bc::Mode::decel);
+  // Nominal: too much force by the friction ratio (0.5 / 0.35 => about +0.45 m/s^2).
+  EXPECT_GT(n.mean_error, 0.35);
+  // Decel: within the dead zone (c0 = 0.05) scaled by the friction ratio.
+  EXPECT_LT(std::abs(d.mean_error), 0.05 * 0.5 / 0.34);
+}
+
+TEST(Controller, PiModeAlsoConvergesOnFriction05) {
+  PointMassLoop loop;
+  loop.true_friction_motor = loop.true_friction_trailer = 0.5;
+  const auto p = run(loop, bc::Mode::pi);
+  EXPECT_LT(std::abs(p.mean_error), 0.08);
+}
+
+TEST(Controller, NoBrakeCommandMeansNoBetaAndNoPressure) {
+  PointMassLoop loop;
+  loop.command = {.demand = bc::Demand::release, .service_level = 0, .ato_target_mps2 = 0,
+                  .emergency_traction = false, .valid = true};
+  bc::Controller controller(loop.config);
+  for (int k = 0; k < 600; ++k) {
+    const auto& out = controller.step(loop.inputs());
+    EXPECT_EQ(out.status.beta_hat, 0.0);
+    EXPECT_EQ(out.status.beta_hat_final, 0.0);
+    EXPECT_FALSE(out.status.brake_active);
+    for (double p : out.target_pressure_pa) EXPECT_EQ(p, 0.0);
+    loop.advance(out);
+  }
+}
+
+TEST(Controller, EmergencyIgnoresBetaAndAppliesTheNominalEmergencyForceAtOnce) {
+  PointMassLoop loop;
+  loop.true_friction_motor = loop.true_friction_trailer = 0.5;
+  loop.command.demand = bc::Demand::emergency;
+  bc::Controller controller(loop.config);
+  const auto& first = controller.step(loop.inputs());
+  const auto& e = loop.config.train.brake;
+  const auto& trailer = loop.config.train.cars[1];
+  const double bogie_force = 0.5 * (trailer.tare_mass_kg + trailer.aw3_payload_kg) * 1.2 *
+                             (loop.mass_equivalent() / (loop.config.train.cars[0].tare_mass_kg +
+                                                        loop.config.train.cars[0].aw3_payload_kg +
+                                                        trailer.tare_mass_kg + trailer.aw3_payload_kg));
+  const double expected = (bogie_force / (e.cylinders_per_bogie * e.brake_ratio * e.efficiency * 0.36) +
+                           e.spring_force_n) / e.cylinder_area_m2;
+  EXPECT_NEAR(first.target_pressure_pa[2], expected, 1.0);  // no jerk or rate limit in emergency
+  EXPECT_TRUE(first.emergency);
+  for (int k = 0; k < 1000; ++k) {
+    const auto& out = controller.step(loop.inputs());
+    ASSERT_EQ(out.status.beta_hat, 0.0);
+    ASSERT_EQ(out.status.beta_hat_final, 0.0);
+    loop.advance(out);
+  }
+}
+
+TEST(Controller, BetaIsAppliedOnlyFromTheDelayOn) {
+  PointMassLoop loop;
+  loop.true_friction_motor = loop.true_friction_trailer = 0.5;
+  bc::Controller controller(loop.config);
+  bool estimated_before_delay = false;
+  while (loop.time < 6) {
+    const auto& out = controller.step(loop.inputs());
+    if (loop.time < 4.0 - 1e-9) {
+      ASSERT_EQ(out.status.beta_hat_final, 0.0) << loop.time;
+      estimated_before_delay |= out.status.beta_hat > 0.1;
+    }
+    loop.advance(out);
+  }
+  EXPECT_TRUE(estimated_before_delay);  // the estimator runs from brake initiation
+  EXPECT_GT(controller.outputs().status.beta_hat_final, 0.2);
+}
+
+TEST(Controller, WhileSlidingBetaMayRiseOrHoldButNeverFall) {
+  PointMassLoop loop;
+  loop.true_friction_motor = loop.true_friction_trailer = 0.5;
+  bc::Controller controller(loop.config);
+  while (loop.time < 7) loop.advance(controller.step(loop.inputs()));
+  const double before = controller.outputs().status.beta_hat_final;
+  ASSERT_GT(before, 0.2);
+  // An axle slides and the train brakes less than nominal: beta_hat falls...
+  loop.sliding = true;
+  loop.true_friction_motor = loop.true_friction_trailer = 0.25;
+  double lowest_hat = before;
+  while (loop.time < 10) {
+    const auto& out = controller.step(loop.inputs());
+    lowest_hat = std::min(lowest_hat, out.status.beta_hat);
+    ASSERT_GE(out.status.beta_hat_final, before) << loop.time;  // ...but the applied value does not
+    loop.advance(out);
+  }
+  EXPECT_LT(lowest_hat, before - 0.2);
+  // When the slide ends, the estimate is applied again.
+  loop.sliding = false;
+  while (loop.time < 13) loop.advance(controller.step(loop.inputs()));
+  EXPECT_LT(controller.outputs().status.beta_hat_final, before - 0.1);
+}
+
+TEST(Controller, DeadZoneHoldsSmallChangesButNotTheirAccumulation) {
+  PointMassLoop loop;
+  bc::Controller controller(loop.config);
+  while (loop.time < 5) loop.advance(controller.step(loop.inputs()));
+  const double c0 = loop.config.control.dead_zone_mps2;
+  double last_final = controller.outputs().status.beta_hat_final;
+  double last_hat = controller.outputs().status.beta_hat;
+  int jumps = 0;
+  // Friction drifts up slowly: beta_hat moves far less than c0 per cycle.
+  while (loop.time < 12) {
+    loop.true_friction_motor += 0.0001;
+    loop.true_friction_trailer += 0.0001;
+    const auto& out = controller.step(loop.inputs());
+    ASSERT_LT(std::abs(out.status.beta_hat - last_hat), c0 / 10);
+    if (std::abs(out.status.beta_hat - last_final) > c0) {
+      ASSERT_EQ(out.status.beta_hat_final, out.status.beta_hat);
+      ++jumps;
+    } else {
+      ASSERT_EQ(out.status.beta_hat_final, last_final);
+    }
+    last_final = out.status.beta_hat_final;
+    last_hat = out.status.beta_hat;
+    loop.advance(out);
+  }
+  EXPECT_GE(jumps, 2);  // small steps accumulated past c0, more than once
+}
+
+TEST(Controller, StaleCommandBrakesAtFullService) {
+  PointMassLoop loop;
+  loop.command = {.demand = bc::Demand::release, .service_level = 0, .ato_target_mps2 = 0,
+                  .emergency_traction = false, .valid = false};
+  bc::Controller controller(loop.config);
+  while (loop.time < 5) loop.advance(controller.step(loop.inputs()));
+  const auto& s = controller.outputs().status;
+  EXPECT_TRUE(s.faults.command_stale);
+  EXPECT_TRUE(s.brake_active);
+  EXPECT_NEAR(s.target_decel_mps2, 1.175, 1e-3);
+  EXPECT_NEAR(loop.decel, 1.175, 0.05);
+}
+
+TEST(Controller, StalePressureFeedbackDropsDecelToNominal) {
+  PointMassLoop loop;
+  loop.true_friction_motor = loop.true_friction_trailer = 0.5;
+  bc::Controller controller(loop.config);
+  while (loop.time < 8) loop.advance(controller.step(loop.inputs()));
+  ASSERT_GT(controller.outputs().status.beta_hat_final, 0.2);
+  auto in = loop.inputs();
+  in.bogies[1].pressure_valid = false;
+  const auto& out = controller.step(in);
+  EXPECT_TRUE(out.status.degraded);
+  EXPECT_EQ(out.status.mode, bc::Mode::nominal);
+  EXPECT_TRUE(out.status.faults.pressure_stale);
+  EXPECT_EQ(out.status.beta_hat_final, 0.0);
+}
+
+TEST(Controller, NonFiniteInputsNeverReachAnOutput) {
+  PointMassLoop loop;
+  bc::Controller controller(loop.config);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 2000; ++k) {
+    auto in = loop.inputs();
+    in.bogies[k % 4].axle_speed_mps[0] = nan;
+    in.bogies[(k + 1) % 4].cylinder_pressure_pa = inf;
+    in.bogies[(k + 2) % 4].load_pressure_pa = nan;
+    in.ed[0].achieved_n = nan;
+    in.command.ato_target_mps2 = inf;
+    const auto& out = controller.step(in);
+    for (double p : out.target_pressure_pa) ASSERT_TRUE(std::isfinite(p) && p >= 0 && p <= 600e3);
+    for (double f : out.ed_request_n) ASSERT_TRUE(std::isfinite(f) && f >= 0);
+    ASSERT_TRUE(std::isfinite(out.status.beta_hat));
+    loop.advance(out);
+  }
+}
+
+TEST(Controller, OutputsStayWithinPhysicalLimits) {
+  PointMassLoop loop;
+  loop.true_friction_motor = loop.true_friction_trailer = 0.1;  // decel will ask for a lot
+  bc::Controller controller(loop.config);
+  while (loop.speed > 0) {
+    const auto& out = controller.step(loop.inputs());
+    for (double p : out.target_pressure_pa) ASSERT_LE(p, loop.config.train.max_cylinder_pressure_pa);
+    ASSERT_LE(std::abs(out.status.beta_hat_final), loop.config.control.beta_limit_mps2);
+    loop.advance(out);
+  }
+}
+
+TEST(Controller, StepAllocatesNothingAndIsDeterministic) {
+  PointMassLoop a, b;
+  a.true_friction_motor = b.true_friction_motor = 0.45;
+  bc::Controller ca(a.config), cb(b.config);
+  const long before = brake::test::heap_allocations.load();
+  for (int k = 0; k < 100000; ++k) {
+    if (k % 1500 == 0) a.speed = b.speed = 22.2;  // keep braking from speed, through every phase
+    const auto& oa = ca.step(a.inputs());
+    const auto& ob = cb.step(b.inputs());
+    ASSERT_EQ(std::memcmp(oa.target_pressure_pa.data(), ob.target_pressure_pa.data(), sizeof oa.target_pressure_pa), 0);
+    a.advance(oa);
+    b.advance(ob);
+  }
+  EXPECT_EQ(brake::test::heap_allocations.load() - before, 0);
+}
