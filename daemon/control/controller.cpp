@@ -1,5 +1,7 @@
 #include "brake/control/controller.hpp"
 
+#include "brake/control/brake_force.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -26,9 +28,7 @@ Controller::Controller(const Config& config)
   for (std::size_t b = 0; b < t.bogie_count(); ++b) {
     const auto& car = t.cars[b / kBogiesPerCar];
     const double force = 0.5 * (car.tare_mass_kg + car.aw3_payload_kg) * (1 + car.rotating_mass_factor) * max_decel;
-    const auto& e = t.brake;
-    const double k = e.cylinders_per_bogie * e.brake_ratio * e.efficiency * bogie_friction(b);
-    fallback_pressure_pa_[b] = std::min(t.max_cylinder_pressure_pa, (force / k + e.spring_force_n) / e.cylinder_area_m2);
+    fallback_pressure_pa_[b] = std::min(t.max_cylinder_pressure_pa, bogie_pressure_pa(t.brake, bogie_friction(b), force));
   }
 }
 
@@ -72,7 +72,6 @@ double Controller::commanded_decel(const CommandInput& cmd, double speed) const 
 
 double Controller::nominal_force(const Inputs& in, bool& pressures_ok, bool& ed_ok) const noexcept {
   const auto& t = config_.train;
-  const auto& e = t.brake;
   double force = 0;
   pressures_ok = true;
   ed_ok = true;
@@ -82,8 +81,7 @@ double Controller::nominal_force(const Inputs& in, bool& pressures_ok, bool& ed_
       pressures_ok = false;
       continue;
     }
-    const double per_cylinder = std::max(0.0, bogie.cylinder_pressure_pa * e.cylinder_area_m2 - e.spring_force_n);
-    force += e.cylinders_per_bogie * per_cylinder * e.brake_ratio * e.efficiency * bogie_friction(b);
+    force += bogie_force_n(t.brake, bogie_friction(b), bogie.cylinder_pressure_pa);
   }
   for (std::size_t c = 0; c < t.car_count; ++c) {
     if (!t.cars[c].motor) continue;
@@ -105,7 +103,7 @@ double Controller::disturbance_correction(bool braking, bool usable, bool slidin
   if (!braking || !usable) {
     estimating_ = false;
     braking_time_s_ = 0;
-    beta_hat_ = beta_saturated_ = beta_final_ = 0;
+    beta_hat_ = beta_final_ = 0;
     return 0;
   }
   if (!estimating_) {
@@ -118,12 +116,12 @@ double Controller::disturbance_correction(bool braking, bool usable, bool slidin
     braking_time_s_ += dt_;
   }
   if (braking_time_s_ < k.delay_s) {
-    beta_saturated_ = beta_hat_;
     beta_final_ = 0;
     return 0;
   }
-  beta_saturated_ = sliding ? std::max(beta_hat_, beta_saturated_) : beta_hat_;
-  if (std::abs(beta_saturated_ - beta_final_) > k.dead_zone_mps2) beta_final_ = beta_saturated_;
+  // The reference is the value applied last: a slide can never make the controller add force.
+  const double saturated = sliding ? std::max(beta_hat_, beta_final_) : beta_hat_;
+  if (std::abs(saturated - beta_final_) > k.dead_zone_mps2) beta_final_ = saturated;
   beta_final_ = std::clamp(beta_final_, -k.beta_limit_mps2, k.beta_limit_mps2);
   return beta_final_;
 }
@@ -146,7 +144,6 @@ double Controller::pi_correction(bool braking, bool sliding, double target, doub
 
 void Controller::blend(const Inputs& in, double target_force, const Masses& m, double speed, bool speed_ok) noexcept {
   const auto& t = config_.train;
-  const auto& e = t.brake;
   auto& faults = out_.status.faults;
   const bool emergency = out_.emergency;
 
@@ -167,20 +164,36 @@ void Controller::blend(const Inputs& in, double target_force, const Masses& m, d
     out_.ed_request_n[c] = capability_total > 0 ? ed_total * capability[c] / capability_total : 0.0;
   const double ep_total = std::max(0.0, target_force - (emergency ? 0.0 : achieved_total));
 
-  // EP over bogies in proportion to their load, then force to pressure by inverting Eq. (3).
+  // EP over bogies in proportion to their load, each within what its adhesion
+  // carries beside its ED share; what a bogie cannot take goes to the others.
+  const std::size_t bogies = t.bogie_count();
+  std::array<double, kMaxBogies> force{}, limit{};
+  std::array<bool, kMaxBogies> full{};
+  for (std::size_t b = 0; b < bogies; ++b)
+    limit[b] = std::max(0.0, t.design_adhesion * m.static_kg[b] * kGravity - 0.5 * out_.ed_request_n[b / kBogiesPerCar]);
+  double remaining = ep_total;
+  for (std::size_t round = 0; round < bogies && remaining > 1e-6; ++round) {
+    double open_mass = 0;
+    for (std::size_t b = 0; b < bogies; ++b) open_mass += full[b] ? 0.0 : m.static_kg[b];
+    if (open_mass <= 0) break;
+    const double share = remaining;
+    remaining = 0;
+    for (std::size_t b = 0; b < bogies; ++b) {
+      if (full[b]) continue;
+      force[b] += share * m.static_kg[b] / open_mass;
+      if (force[b] >= limit[b]) {
+        remaining += force[b] - limit[b];
+        force[b] = limit[b];
+        full[b] = true;
+      }
+    }
+  }
+  if (remaining > 1e-6) faults.output_limited = true;
+
   for (std::size_t b = 0; b < kMaxBogies; ++b) {
     double pressure = 0;
-    if (b < t.bogie_count()) {
-      const std::size_t car = b / kBogiesPerCar;
-      double force = ep_total * m.static_kg[b] / m.static_total_kg;
-      const double adhesion_limit =
-          std::max(0.0, t.design_adhesion * m.static_kg[b] * kGravity - 0.5 * out_.ed_request_n[car]);
-      if (force > adhesion_limit) {
-        force = adhesion_limit;
-        faults.output_limited = true;
-      }
-      const double k = e.cylinders_per_bogie * e.brake_ratio * e.efficiency * bogie_friction(b);
-      pressure = force > 0 ? (force / k + e.spring_force_n) / e.cylinder_area_m2 : 0.0;
+    if (b < bogies) {
+      pressure = bogie_pressure_pa(t.brake, bogie_friction(b), force[b]);
       if (!std::isfinite(pressure)) {
         pressure = fallback_pressure_pa_[b];
         faults.output_limited = true;
@@ -227,6 +240,9 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
       sliding = sliding || bogie.sliding[a];
     }
   }
+  // WSP flags blink between dump cycles: a slide counts until slide_hold_s after the last flag.
+  since_slide_s_ = sliding ? 0.0 : since_slide_s_ + dt_;
+  sliding = since_slide_s_ < k.slide_hold_s;
   const bool speed_ok = reference_.update(std::span(axles.data(), n_axles), dt_) && !s.faults.speed_stale;
   const double speed = reference_.speed_mps();
 

@@ -13,7 +13,9 @@ bool ReferenceSpeed::update(std::span<const AxleReading> axles, double dt_s) noe
     if (!a.sliding) rolling = std::max(rolling, a.speed_mps);
   }
   if (any < 0) return false;  // hold: no information this period
-  const double raw = rolling >= 0 ? rolling : any;
+  // With every axle sliding no reading is the train's speed: carry on with the
+  // deceleration seen before the slide.
+  const double raw = rolling >= 0 ? rolling : (initialised_ ? speed_ - decel_ * dt_s : any);
   if (!initialised_) {
     speed_ = raw;
     initialised_ = true;
@@ -21,7 +23,7 @@ bool ReferenceSpeed::update(std::span<const AxleReading> axles, double dt_s) noe
   }
   const double next = std::clamp(raw, speed_ - decel_limit_ * dt_s, speed_ + accel_limit_ * dt_s);
   const double instant = (speed_ - next) / dt_s;
-  decel_ += (instant - decel_) * (1.0 - std::exp(-dt_s / tau_));
+  if (rolling >= 0) decel_ += (instant - decel_) * (1.0 - std::exp(-dt_s / tau_));
   speed_ = std::max(0.0, next);
   return true;
 }

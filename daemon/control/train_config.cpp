@@ -29,8 +29,10 @@ Config paper_test_train() {
   t.cars[0] = {.motor = true, .tare_mass_kg = 38000, .aw3_payload_kg = 10000, .rotating_mass_factor = 0.10};
   t.cars[1] = {.motor = false, .tare_mass_kg = 34000, .aw3_payload_kg = 10000, .rotating_mass_factor = 0.06};
   t.full_service_decel = table1_full_service();
-  // 70 kN per motor car up to 70 km/h, constant power above, fading out below 8 km/h.
-  t.ed_capability_per_motor_car = Curve{{kmh(3), 0},      {kmh(8), 70e3},      {kmh(70), 70e3},
+  // 70 kN per motor car up to 70 km/h, constant power above. ED fades out
+  // below 8 km/h; blending hands over to EP from 18 km/h down to 5 km/h, slowly
+  // enough for the cylinders' fill time (about 1.6 s) to follow.
+  t.ed_capability_per_motor_car = Curve{{kmh(5), 0},      {kmh(18), 70e3},     {kmh(70), 70e3},
                                         {kmh(90), 54.4e3}, {kmh(110), 44.5e3}, {kmh(140), 35e3}};
   return c;
 }
@@ -84,6 +86,7 @@ std::vector<std::string> validate(const Config& config) {
   require(k.beta_limit_mps2 > 0 && k.beta_limit_mps2 <= 2, "control.beta_limit_mps2", "in (0, 2] m/s^2");
   require(k.pi_kp >= 0 && k.pi_ki >= 0, "control.pi_kp", "PI gains non-negative");
   require(k.pi_limit_mps2 > 0 && k.pi_limit_mps2 <= 2, "control.pi_limit_mps2", "in (0, 2] m/s^2");
+  require(k.slide_hold_s >= 0 && k.slide_hold_s < 10, "control.slide_hold_s", "0 to 10 s");
   require(k.measured_decel_tau_s > 0, "control.measured_decel_tau_s", "positive");
   require(k.reference_decel_limit_mps2 > t.emergency_decel_mps2, "control.reference_decel_limit_mps2",
           "above the emergency deceleration");

@@ -105,7 +105,7 @@ class Controller {
   bool estimating_ = false;
   double braking_time_s_ = 0;
   double beta_hat_ = 0;
-  double beta_saturated_ = 0;
+  double since_slide_s_ = 1e9;
   double beta_final_ = 0;
   double pi_integral_ = 0;
   double target_decel_ = 0;

@@ -50,7 +50,7 @@ struct TrainConfig {
   Curve full_service_decel;             // x: speed m/s, y: deceleration m/s^2 (Table 1)
   double fast_decel_mps2 = 1.2;
   double emergency_decel_mps2 = 1.2;
-  Curve ed_capability_per_motor_car;    // x: speed m/s, y: force N
+  Curve ed_capability_per_motor_car;    // x: speed m/s, y: force N; what blending may ask of ED
   double max_cylinder_pressure_pa = 600e3;
   double jerk_limit_mps3 = 1.0;         // on the target deceleration (not in emergency)
   double pressure_rate_limit_pa_per_s = 1.5e6;
@@ -68,6 +68,7 @@ struct ControlConfig {
   double delay_s = 4.0;             // beta_hat applied only from 4 s after brake initiation
   double dead_zone_mps2 = 0.05;     // c0
   double beta_limit_mps2 = 1.0;     // |beta_hat_final| bound: a failed sensor cannot ask for unlimited force
+  double slide_hold_s = 1.0;        // a slide flag counts this long after it clears (anti-skid rule)
   // The PI deceleration-feedback reference (Nankyo et al., the paper's [6-8]).
   double pi_kp = 0.5;
   double pi_ki = 0.4;               // 1/s

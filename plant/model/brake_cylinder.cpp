@@ -1,0 +1,43 @@
+#include "brake/plant/brake_cylinder.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace brake::plant {
+
+BrakeCylinder::BrakeCylinder(const CylinderParams& params, double dt_s)
+    : p_(params),
+      dt_(dt_s),
+      dead_steps_(static_cast<std::size_t>(std::lround(params.dead_time_s / dt_s))),
+      valve_steps_(static_cast<std::size_t>(std::lround(params.valve_delay_s / dt_s))) {
+  if (dead_steps_ >= kDelaySlots || valve_steps_ >= kDelaySlots) throw std::invalid_argument("dead time too long");
+}
+
+void BrakeCylinder::step(double target_pa, double measured_pilot_pa, bool wsp_dump) noexcept {
+  // Local loop with a hold band: both valves closed while the reading is near the target.
+  const double error = target_pa - measured_pilot_pa;
+  const bool inflate = inflate_cmd_ ? error > p_.hold_band_close_pa : error > p_.hold_band_open_pa;
+  const bool exhaust = exhaust_cmd_ ? error < -p_.hold_band_close_pa : error < -p_.hold_band_open_pa;
+  valve_actions_ += (inflate && !inflate_cmd_) + (exhaust && !exhaust_cmd_);
+  inflate_cmd_ = inflate;
+  exhaust_cmd_ = exhaust;
+
+  // The valves act after their switching delay.
+  const std::size_t now = head_;
+  valve_history_[now] = static_cast<std::uint8_t>(inflate | (exhaust << 1));
+  const auto valves = valve_history_[(now + kDelaySlots - valve_steps_) % kDelaySlots];
+  if (valves & 1) pilot_ += (p_.supply_pa - pilot_) * (1 - std::exp(-dt_ / p_.pilot_fill_tau_s));
+  if (valves & 2) pilot_ -= pilot_ * (1 - std::exp(-dt_ / p_.pilot_exhaust_tau_s));
+
+  // The cylinder follows the pilot pressure of one dead time ago.
+  pilot_history_[now] = pilot_;
+  const double delayed_pilot = pilot_history_[(now + kDelaySlots - dead_steps_) % kDelaySlots];
+  head_ = (now + 1) % kDelaySlots;
+  if (wsp_dump) {
+    cylinder_ -= cylinder_ * (1 - std::exp(-dt_ / p_.wsp_dump_tau_s));
+  } else {
+    cylinder_ += (delayed_pilot - cylinder_) * (1 - std::exp(-dt_ / p_.cylinder_tau_s));
+  }
+}
+
+}  // namespace brake::plant

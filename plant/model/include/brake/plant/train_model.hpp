@@ -1,0 +1,97 @@
+#pragma once
+// The train on the other side of the bus: the paper's test bench as a model.
+// Eq. (1) for the train with per-car mass and rotating mass, Davis resistance
+// and gradient; per bogie the EP brake of brake_cylinder.hpp driven by the
+// bogie unit (with its local backup when targets go stale); per motor car an
+// ED brake with lag and a speed-dependent limit; per axle adhesion with slide
+// and a wheel-slide-protection unit; sensors with gain error and noise.
+// Pure: a fixed step, a seeded generator, no clock.
+#include <array>
+#include <random>
+
+#include "brake/control/train_config.hpp"
+#include "brake/plant/brake_cylinder.hpp"
+#include "brake/plant/scenario.hpp"
+
+namespace brake::plant {
+
+using control::kAxlesPerBogie;
+using control::kMaxBogies;
+using control::kMaxCars;
+
+struct Targets {
+  std::array<double, kMaxBogies> pressure_pa{};
+  std::array<double, kMaxCars> ed_request_n{};
+  bool fresh = false;  // a target arrived within the bogie units' timeout
+};
+
+struct BogieReadings {
+  std::array<double, kAxlesPerBogie> axle_speed_mps{};
+  std::array<bool, kAxlesPerBogie> sliding{};
+  double cylinder_pressure_pa = 0;
+  double load_pressure_pa = 0;
+  bool backup_active = false;
+};
+
+struct EdReadings {
+  double achieved_n = 0;
+  double available_n = 0;
+};
+
+struct Davis {  // running resistance in N per kN of weight, v in km/h (see README)
+  double a = 1.5, b = 0.01, c = 0.00012;
+};
+
+class TrainModel {
+ public:
+  static constexpr double kStep = 0.001;
+
+  // `train` is the physical train (masses, rigging); the scenario says what differs from it.
+  TrainModel(const control::TrainConfig& train, const Scenario& scenario);
+  void step(const Targets& targets) noexcept;
+
+  // What the bogie units and traction units would put on the bus now.
+  const std::array<BogieReadings, kMaxBogies>& bogie_readings() const noexcept { return bogie_readings_; }
+  const std::array<EdReadings, kMaxCars>& ed_readings() const noexcept { return ed_readings_; }
+
+  double time_s() const noexcept { return time_; }
+  double speed_mps() const noexcept { return speed_; }
+  double position_m() const noexcept { return position_; }
+  double decel_mps2() const noexcept { return decel_; }  // true -dv/dt
+  bool stopped() const noexcept { return speed_ <= 0; }
+  bool any_sliding() const noexcept;
+  std::uint32_t valve_actions() const noexcept;
+  std::uint32_t wsp_dumps() const noexcept { return wsp_dumps_; }
+  double cylinder_pressure_pa(std::size_t bogie) const noexcept { return cylinders_[bogie].pressure_pa(); }
+  double friction(std::size_t car) const noexcept;
+  // What the command asks for now, from the true speed and time: the metric's target.
+  double target_decel_mps2() const noexcept;
+
+ private:
+  struct Axle {
+    double speed_mps = 0;
+    bool sliding = false;  // wheel slower than the train, adhesion exceeded
+    bool wsp_dumping = false;
+  };
+  double backup_pressure_pa(std::size_t bogie) const noexcept;
+  void update_sensors() noexcept;
+
+  control::TrainConfig train_;
+  Scenario scenario_;
+  Davis davis_;
+  std::array<double, kMaxCars> car_mass_kg_{};
+  double mass_equivalent_kg_ = 0;
+  double mass_static_kg_ = 0;
+  std::array<BrakeCylinder, kMaxBogies> cylinders_;
+  std::array<Axle, kMaxBogies * kAxlesPerBogie> axles_{};
+  std::array<double, kMaxCars> ed_achieved_n_{};
+  double stale_for_s_ = 0;
+  std::array<BogieReadings, kMaxBogies> bogie_readings_{};
+  std::array<EdReadings, kMaxCars> ed_readings_{};
+  std::mt19937 rng_;
+  std::normal_distribution<double> noise_{0.0, 1.0};
+  double time_ = 0, speed_ = 0, position_ = 0, decel_ = 0;
+  std::uint32_t wsp_dumps_ = 0;
+};
+
+}  // namespace brake::plant

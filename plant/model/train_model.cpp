@@ -1,0 +1,198 @@
+#include "brake/plant/train_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "brake/control/brake_force.hpp"
+
+namespace brake::plant {
+namespace {
+
+using control::kBogiesPerCar;
+using control::kGravity;
+
+// Sensor models (sources in README, "Plant"):
+constexpr double kSpeedNoiseMps = 0.003;      // pulse-generator jitter at 10 ms
+constexpr double kPressureNoisePa = 1.5e3;    // 0.15 % of a 1 MPa transducer
+constexpr double kLoadNoisePa = 2e3;
+constexpr double kEdNoiseN = 300;
+constexpr double kEdTauS = 0.15;              // traction unit's force response
+constexpr double kBackupAfterS = 0.025;       // bogie units: targets older than 2.5 periods are stale
+// Wheel-slide protection: dump when an axle is this much slower than the fastest one.
+constexpr double kWspDumpSlipMps = 0.5;
+constexpr double kWspDumpSlipRatio = 0.04;
+constexpr double kWspReleaseSlipMps = 0.15;
+constexpr double kKineticAdhesionRatio = 0.85;  // sliding adhesion below the peak
+
+// What a motor car's ED brake can physically give: 70 kN to 70 km/h, constant
+// power above, fading out between 8 and 3 km/h.
+const control::Curve& ed_physical_limit() {
+  static const control::Curve curve{{3 / 3.6, 0},      {8 / 3.6, 70e3},     {70 / 3.6, 70e3},
+                                    {90 / 3.6, 54.4e3}, {110 / 3.6, 44.5e3}, {140 / 3.6, 35e3}};
+  return curve;
+}
+
+}  // namespace
+
+TrainModel::TrainModel(const control::TrainConfig& train, const Scenario& scenario)
+    : train_(train), scenario_(scenario), rng_(scenario.seed) {
+  speed_ = scenario.initial_speed_mps;
+  for (std::size_t c = 0; c < train_.car_count; ++c) {
+    const auto& car = train_.cars[c];
+    car_mass_kg_[c] = car.tare_mass_kg + scenario.load_fraction * car.aw3_payload_kg;
+    mass_static_kg_ += car_mass_kg_[c];
+    mass_equivalent_kg_ += car_mass_kg_[c] * (1 + car.rotating_mass_factor);
+  }
+  for (auto& a : axles_) a.speed_mps = speed_;
+  update_sensors();
+}
+
+double TrainModel::friction(std::size_t car) const noexcept {
+  if (scenario_.friction_preset)
+    return train_.cars[car].motor ? train_.brake.preset_friction_motor : train_.brake.preset_friction_trailer;
+  return std::max(0.05, scenario_.friction_at_zero + scenario_.friction_per_kmh * speed_ * 3.6);
+}
+
+double TrainModel::target_decel_mps2() const noexcept {
+  switch (scenario_.demand) {
+    case control::Demand::release: return 0;
+    case control::Demand::service: return scenario_.service_level * train_.full_service_decel(speed_);
+    case control::Demand::fast: return train_.fast_decel_mps2;
+    case control::Demand::emergency: return train_.emergency_decel_mps2;
+    case control::Demand::ato: {
+      double a = 0;
+      for (const auto& s : scenario_.ato_steps)
+        if (time_ >= s.x) a = s.y;
+      return a;
+    }
+  }
+  return 0;
+}
+
+// A bogie unit without targets brakes on its own: the nominal pressure for the
+// trainline command, from its own load reading and the preset friction, EP only.
+double TrainModel::backup_pressure_pa(std::size_t bogie) const noexcept {
+  const auto& car = train_.cars[bogie / kBogiesPerCar];
+  const auto& load = train_.load;
+  const double fraction = std::clamp((bogie_readings_[bogie].load_pressure_pa - load.air_spring_aw0_pa) /
+                                         (load.air_spring_aw3_pa - load.air_spring_aw0_pa), 0.0, 1.2);
+  const double mass = 0.5 * (car.tare_mass_kg + fraction * car.aw3_payload_kg) * (1 + car.rotating_mass_factor);
+  const double preset = car.motor ? train_.brake.preset_friction_motor : train_.brake.preset_friction_trailer;
+  return std::min(train_.max_cylinder_pressure_pa,
+                  control::bogie_pressure_pa(train_.brake, preset, mass * target_decel_mps2()));
+}
+
+void TrainModel::step(const Targets& targets) noexcept {
+  const double dt = kStep;
+  stale_for_s_ = targets.fresh ? 0.0 : stale_for_s_ + dt;
+  const bool backup = stale_for_s_ > kBackupAfterS;
+
+  // Traction units: ED follows the request with a lag, within what it can give now.
+  for (std::size_t c = 0; c < train_.car_count; ++c) {
+    double target = 0;
+    if (train_.cars[c].motor && scenario_.ed_enabled && !backup) {
+      const bool car_slides = axles_[c * 4].sliding || axles_[c * 4 + 1].sliding || axles_[c * 4 + 2].sliding ||
+                              axles_[c * 4 + 3].sliding;
+      target = car_slides ? 0.0 : std::min(targets.ed_request_n[c], ed_physical_limit()(speed_));
+    }
+    ed_achieved_n_[c] += (target - ed_achieved_n_[c]) * (1 - std::exp(-dt / kEdTauS));
+  }
+
+  double fastest = 0;
+  for (std::size_t a = 0; a < train_.bogie_count() * kAxlesPerBogie; ++a) fastest = std::max(fastest, axles_[a].speed_mps);
+
+  double braking_force = 0;
+  for (std::size_t b = 0; b < train_.bogie_count(); ++b) {
+    const std::size_t car = b / kBogiesPerCar;
+    bool dump = false;
+    for (std::size_t k = 0; k < kAxlesPerBogie; ++k) dump = dump || axles_[b * kAxlesPerBogie + k].wsp_dumping;
+    const double target = backup ? backup_pressure_pa(b) : targets.pressure_pa[b];
+    // The bogie unit's loop sees the pilot pressure through its own transducer.
+    const double measured = cylinders_[b].pilot_pa() * scenario_.pressure_gain + scenario_.pressure_offset_pa +
+                            kPressureNoisePa * noise_(rng_);
+    cylinders_[b].step(target, measured, dump);
+
+    const double ep = control::bogie_force_n(train_.brake, friction(car), cylinders_[b].pressure_pa());
+    const double ed = train_.cars[car].motor ? ed_achieved_n_[car] / kBogiesPerCar : 0.0;
+    const double normal_n = car_mass_kg_[car] * kGravity / (kBogiesPerCar * kAxlesPerBogie);
+    const double rotating_kg = car_mass_kg_[car] * train_.cars[car].rotating_mass_factor / (kBogiesPerCar * kAxlesPerBogie);
+    for (std::size_t k = 0; k < kAxlesPerBogie; ++k) {
+      Axle& axle = axles_[b * kAxlesPerBogie + k];
+      const double demand = (ep + ed) / kAxlesPerBogie;
+      const double peak = scenario_.adhesion * normal_n;
+      double transmitted = demand;
+      if (!axle.sliding && demand > peak) axle.sliding = true;
+      if (axle.sliding) {
+        transmitted = kKineticAdhesionRatio * peak;
+        axle.speed_mps += (transmitted - demand) / rotating_kg * dt;
+        axle.speed_mps = std::clamp(axle.speed_mps, 0.0, speed_);
+        if (axle.speed_mps >= speed_ && demand <= peak) axle.sliding = false;
+      }
+      if (!axle.sliding) axle.speed_mps = speed_;
+      braking_force += transmitted;
+
+      // WSP: dump on slip, reapply when the axle has recovered.
+      const double slip = fastest - axle.speed_mps;
+      if (!axle.wsp_dumping && slip > kWspDumpSlipMps + kWspDumpSlipRatio * fastest) {
+        axle.wsp_dumping = true;
+        ++wsp_dumps_;
+      } else if (axle.wsp_dumping && slip < kWspReleaseSlipMps) {
+        axle.wsp_dumping = false;
+      }
+    }
+  }
+
+  const double v_kmh = speed_ * 3.6;
+  const double resistance = mass_static_kg_ * kGravity * (davis_.a + davis_.b * v_kmh + davis_.c * v_kmh * v_kmh) / 1000;
+  const double gradient = mass_static_kg_ * kGravity * std::sin(std::atan(scenario_.gradient_per_mille(position_) / 1000));
+  if (speed_ > 0) {
+    decel_ = (braking_force + resistance + gradient) / mass_equivalent_kg_;
+    const double next = std::max(0.0, speed_ - decel_ * dt);
+    position_ += 0.5 * (speed_ + next) * dt;
+    speed_ = next;
+    if (speed_ == 0) decel_ = 0;
+  }
+  time_ += dt;
+  // A stopped train does not roll: the axles stop with it.
+  if (speed_ == 0)
+    for (auto& a : axles_) a.speed_mps = 0, a.sliding = false, a.wsp_dumping = false;
+  update_sensors();
+  for (std::size_t b = 0; b < train_.bogie_count(); ++b) bogie_readings_[b].backup_active = backup;
+}
+
+void TrainModel::update_sensors() noexcept {
+  const auto& load = train_.load;
+  for (std::size_t b = 0; b < train_.bogie_count(); ++b) {
+    auto& r = bogie_readings_[b];
+    for (std::size_t k = 0; k < kAxlesPerBogie; ++k) {
+      const auto& axle = axles_[b * kAxlesPerBogie + k];
+      r.axle_speed_mps[k] = std::max(0.0, axle.speed_mps + (axle.speed_mps > 0 ? kSpeedNoiseMps * noise_(rng_) : 0.0));
+      r.sliding[k] = axle.wsp_dumping;
+    }
+    r.cylinder_pressure_pa = std::max(0.0, cylinders_[b].pressure_pa() * scenario_.pressure_gain +
+                                               scenario_.pressure_offset_pa + kPressureNoisePa * noise_(rng_));
+    r.load_pressure_pa = load.air_spring_aw0_pa + scenario_.reported_load_fraction *
+                                                     (load.air_spring_aw3_pa - load.air_spring_aw0_pa) +
+                         kLoadNoisePa * noise_(rng_);
+  }
+  for (std::size_t c = 0; c < train_.car_count; ++c) {
+    auto& r = ed_readings_[c];
+    const bool motor = train_.cars[c].motor;
+    r.achieved_n = motor ? std::max(0.0, ed_achieved_n_[c] * scenario_.ed_feedback_gain + kEdNoiseN * noise_(rng_)) : 0.0;
+    r.available_n = motor && scenario_.ed_enabled ? ed_physical_limit()(speed_) : 0.0;
+  }
+}
+
+bool TrainModel::any_sliding() const noexcept {
+  for (std::size_t a = 0; a < train_.bogie_count() * kAxlesPerBogie; ++a)
+    if (axles_[a].wsp_dumping || axles_[a].sliding) return true;
+  return false;
+}
+
+std::uint32_t TrainModel::valve_actions() const noexcept {
+  std::uint32_t n = 0;
+  for (std::size_t b = 0; b < train_.bogie_count(); ++b) n += cylinders_[b].valve_actions();
+  return n;
+}
+
+}  // namespace brake::plant
