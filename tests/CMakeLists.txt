@@ -2,10 +2,17 @@
 add_executable(unit_tests
   unit/crc8_test.cpp unit/e2e_test.cpp unit/codec_test.cpp unit/candump_test.cpp unit/dbc_test.cpp
   unit/busload_test.cpp
-  unit/beta_estimator_test.cpp unit/curve_test.cpp unit/controller_test.cpp unit/alloc_counter.cpp)
-target_link_libraries(unit_tests PRIVATE brake_proto brake_control brake_warnings GTest::gtest_main)
+  unit/beta_estimator_test.cpp unit/curve_test.cpp unit/controller_test.cpp unit/alloc_counter.cpp
+  unit/plant_test.cpp)
+target_link_libraries(unit_tests PRIVATE brake_proto brake_control brake_plant brake_warnings GTest::gtest_main)
 target_compile_definitions(unit_tests PRIVATE BRAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(unit_tests PROPERTIES LABELS unit)
+
+# Scenario tests (label scenario): the paper's matrix in lockstep, regression bounds.
+add_executable(scenario_tests scenario/matrix_test.cpp)
+target_link_libraries(scenario_tests PRIVATE brake_plant brake_warnings GTest::gtest_main)
+target_compile_definitions(scenario_tests PRIVATE BRAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(scenario_tests PROPERTIES LABELS scenario)
 
 # The VM harness itself: it boots its own VMs.
 add_test(NAME vm_harness COMMAND ${PROJECT_SOURCE_DIR}/tests/vm/harness_test.sh)

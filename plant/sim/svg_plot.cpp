@@ -10,7 +10,7 @@ std::string deceleration_svg(const std::string& title, const std::vector<PlotSer
   double t_max = 1;
   for (const auto& s : series)
     if (!s.trace->empty()) t_max = std::max(t_max, s.trace->back().time_s);
-  const double a_max = 1.6;
+  const double a_max = 2.0;
   auto x = [&](double t) { return L + (W - L - R) * t / t_max; };
   auto y = [&](double a) { return T + (H - T - B) * (1 - a / a_max); };
   std::string svg;

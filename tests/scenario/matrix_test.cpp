@@ -1,0 +1,74 @@
+// The paper's test matrix in lockstep (brake-sim's core) with regression
+// bounds: the paper's own envelope for decel (Table 3: average within
+// +/-0.1, instantaneous at most 0.12 m/s^2) and the direction and rough size
+// of the open-loop error for nominal. Bounds with margin, not exact floats.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "brake/plant/lockstep.hpp"
+
+namespace bc = brake::control;
+namespace bpl = brake::plant;
+
+namespace {
+
+struct Row {
+  const char* scenario;
+  double nominal_avg_lo, nominal_avg_hi;  // our nominal, within half to twice the paper's figure where >= 0.1
+};
+
+bpl::Metrics run(const char* name, bc::Mode mode) {
+  const auto s = bpl::find_scenario(name, BRAKE_SOURCE_DIR "/plant/scenarios");
+  auto m = bpl::run_lockstep(s, mode, bc::paper_test_train()).metrics;
+  EXPECT_TRUE(m.stopped) << name;
+  return m;
+}
+
+class Table3 : public testing::TestWithParam<Row> {};
+
+}  // namespace
+
+TEST_P(Table3, DecelStaysInThePapersEnvelopeAndNominalShowsTheOpenLoopError) {
+  const auto row = GetParam();
+  const auto d = run(row.scenario, bc::Mode::decel);
+  const auto n = run(row.scenario, bc::Mode::nominal);
+  EXPECT_LE(std::abs(d.avg_decel_diff), 0.1) << row.scenario;
+  EXPECT_LE(std::abs(d.max_inst_decel_diff), 0.12) << row.scenario;
+  EXPECT_GE(n.avg_decel_diff, row.nominal_avg_lo) << row.scenario;
+  EXPECT_LE(n.avg_decel_diff, row.nominal_avg_hi) << row.scenario;
+  // Closed loop is never worse than open loop on these rows.
+  EXPECT_LE(std::abs(d.max_inst_decel_diff), std::abs(n.max_inst_decel_diff)) << row.scenario;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Paper, Table3,
+    testing::Values(Row{"friction-0.5", 0.295 / 2, 0.295 * 2},         // paper +0.295
+                    Row{"friction-speed", 0.02, 0.25},                   // paper +0.050: direction only
+                    Row{"uphill-25", 0.204 / 2, 0.204 * 2},              // paper +0.204
+                    Row{"ramp-varying", 0.0, 0.2},                       // paper +0.036: direction only
+                    Row{"load-aw3-reported-aw0-actual", 0.188 / 2, 0.188 * 2},
+                    Row{"pressure-sensor-5pct", -0.137 * 2, -0.137 / 2},
+                    Row{"ed-feedback-10pct", -0.2, -0.02},               // paper -0.061: direction only
+                    Row{"combined", 0.131 / 2, 0.131 * 2}),
+    [](const testing::TestParamInfo<Row>& param_info) {
+      std::string n = param_info.param.scenario;
+      for (auto& c : n) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+      return n;
+    });
+
+TEST(Table2, WithoutUncertaintiesBothModesAgree) {
+  for (const char* name : {"table2-full-service-pneumatic", "table2-fast-blended"}) {
+    const auto d = run(name, bc::Mode::decel);
+    const auto n = run(name, bc::Mode::nominal);
+    EXPECT_LT(std::abs(d.avg_decel_diff - n.avg_decel_diff), 0.01) << name;  // paper: below 0.01
+    EXPECT_LT(std::abs(d.avg_decel_diff), 0.05) << name;
+  }
+}
+
+TEST(Ato, StationStopsTrackTheCommand) {
+  for (const char* name : {"ato-1", "ato-2"}) {
+    const auto d = run(name, bc::Mode::decel);
+    EXPECT_LT(std::abs(d.avg_decel_diff), 0.05) << name;
+  }
+}

@@ -1,0 +1,139 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "brake/plant/brake_cylinder.hpp"
+#include "brake/plant/scenario.hpp"
+#include "brake/plant/train_model.hpp"
+
+namespace bc = brake::control;
+namespace bpl = brake::plant;
+
+namespace {
+
+bpl::Scenario coasting(double speed_kmh, const char* gradient = "") {
+  std::string text = "name = \"t\"\n[train]\nload = \"AW3\"\ninitial_speed_kmh = " + std::to_string(speed_kmh) +
+                     "\n[command]\nmode = \"service\"\nlevel = 0\n";
+  if (*gradient) text += std::string("[track]\ngradient_per_mille = ") + gradient + "\n";
+  return bpl::parse_scenario(text, "test.toml");
+}
+
+double equivalent_over_static(const bc::TrainConfig& t) {
+  double s = 0, e = 0;
+  for (std::size_t c = 0; c < t.car_count; ++c) {
+    const double m = t.cars[c].tare_mass_kg + t.cars[c].aw3_payload_kg;
+    s += m;
+    e += m * (1 + t.cars[c].rotating_mass_factor);
+  }
+  return e / s;
+}
+
+}  // namespace
+
+TEST(TrainModel, FreeCoastingOnTheFlatFollowsDavisResistance) {
+  const auto config = bc::paper_test_train();
+  bpl::TrainModel train(config.train, coasting(100));
+  bpl::Targets none;
+  none.fresh = true;
+  train.step(none);
+  const double v = 100.0;  // km/h
+  const double per_kn = 1.5 + 0.01 * v + 0.00012 * v * v;
+  const double expected = bc::kGravity * per_kn / 1000 / equivalent_over_static(config.train);
+  EXPECT_NEAR(train.decel_mps2(), expected, 1e-4);
+}
+
+TEST(TrainModel, SteadyDecelerationOnAGradientIsGSinAtanI) {
+  const auto config = bc::paper_test_train();
+  bpl::TrainModel flat(config.train, coasting(60));
+  bpl::TrainModel hill(config.train, coasting(60, "[[0, 25], [9000, 25]]"));
+  bpl::Targets none;
+  none.fresh = true;
+  flat.step(none);
+  hill.step(none);
+  const double expected = bc::kGravity * std::sin(std::atan(0.025)) / equivalent_over_static(config.train);
+  EXPECT_NEAR(hill.decel_mps2() - flat.decel_mps2(), expected, 1e-6);
+}
+
+TEST(TrainModel, DistanceIsTheIntegralOfSpeedAndEnergyIsConserved) {
+  const auto config = bc::paper_test_train();
+  bpl::TrainModel train(config.train, coasting(80, "[[0, 10], [9000, 10]]"));
+  bpl::Targets none;
+  none.fresh = true;
+  const double v0 = train.speed_mps();
+  double work_per_mass = 0;  // resistance and gradient work / equivalent mass
+  for (int k = 0; k < 20000; ++k) {
+    train.step(none);
+    work_per_mass += train.decel_mps2() * train.speed_mps() * bpl::TrainModel::kStep;
+  }
+  const double v1 = train.speed_mps();
+  EXPECT_NEAR(0.5 * (v0 * v0 - v1 * v1), work_per_mass, 0.01 * work_per_mass);
+  EXPECT_NEAR(train.position_m(), 0.5 * (v0 + v1) * 20.0, 0.01 * train.position_m());  // near-constant decel
+}
+
+TEST(BrakeCylinder, StepResponseHasItsDeadTimeAndReaches90PercentIn1p5To2s) {
+  bpl::BrakeCylinder cylinder;
+  const double target = 450e3;
+  double first_rise = -1, t90 = -1;
+  for (int k = 1; k <= 4000; ++k) {
+    cylinder.step(target, cylinder.pilot_pa(), false);
+    const double t = k * 0.001;
+    if (first_rise < 0 && cylinder.pressure_pa() > 1e3) first_rise = t;
+    if (t90 < 0 && cylinder.pressure_pa() >= 0.9 * target) t90 = t;
+  }
+  EXPECT_GE(first_rise, 0.3);  // nothing before the dead time
+  EXPECT_LE(first_rise, 0.4);
+  EXPECT_GE(t90, 1.5);
+  EXPECT_LE(t90, 2.0);
+  // The hold band: it settles within the band and stops switching valves.
+  EXPECT_NEAR(cylinder.pressure_pa(), target, 10e3);
+  const auto actions = cylinder.valve_actions();
+  for (int k = 0; k < 2000; ++k) cylinder.step(target, cylinder.pilot_pa(), false);
+  EXPECT_EQ(cylinder.valve_actions(), actions);
+  EXPECT_LE(actions, 3u);
+}
+
+TEST(BrakeCylinder, LocalLoopTracksItsOwnErringSensor) {
+  bpl::BrakeCylinder cylinder;
+  for (int k = 0; k < 5000; ++k) cylinder.step(400e3, cylinder.pilot_pa() + 50e3, false);  // reads 50 kPa high
+  EXPECT_NEAR(cylinder.pressure_pa(), 350e3, 10e3);
+}
+
+TEST(BrakeCylinder, WheelSlideProtectionDumps) {
+  bpl::BrakeCylinder cylinder;
+  for (int k = 0; k < 4000; ++k) cylinder.step(400e3, cylinder.pilot_pa(), false);
+  for (int k = 0; k < 1000; ++k) cylinder.step(400e3, cylinder.pilot_pa(), true);
+  EXPECT_LT(cylinder.pressure_pa(), 10e3);
+}
+
+TEST(Scenario, ErrorsNameFileLineAndKey) {
+  auto error_of = [](const std::string& text) {
+    try {
+      bpl::parse_scenario(text, "bad.toml");
+    } catch (const bpl::ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error_of("name = \"x\"\n[train]\ninitial_speed_kmh = 400\n"),
+            "bad.toml:3: train.initial_speed_kmh: must be between 1 and 160");
+  EXPECT_EQ(error_of("name = \"x\"\n\n[friction]\nconstant = \"high\"\n"),
+            "bad.toml:4: friction.constant: expected a number");
+  EXPECT_EQ(error_of("name = \"x\"\n[train]\nlod = \"AW3\"\n"), "bad.toml:3: train.lod: unknown key");
+  EXPECT_EQ(error_of("name = \"x\"\n[command]\nmode = \"brake\"\n"),
+            "bad.toml:3: command.mode: expected service, fast, emergency or ato");
+  EXPECT_EQ(error_of("name = \"x\"\n[track]\ngradient_per_mille = [[0, 0], [0, 5]]\n"),
+            "bad.toml:3: track.gradient_per_mille: x values must increase");
+  EXPECT_NE(error_of("name = \"x\"\n[train\n").find("bad.toml:2: "), std::string::npos);
+}
+
+TEST(Scenario, LoadNamesAndFrictionLaw) {
+  const auto s = bpl::parse_scenario(
+      "name = \"x\"\n[train]\nload = \"AW0\"\nreported_load = \"AW3\"\n[friction]\nat_zero = 0.43\nper_kmh = -0.0003\n",
+      "x.toml");
+  EXPECT_EQ(s.load_fraction, 0.0);
+  EXPECT_EQ(s.reported_load_fraction, 1.0);
+  EXPECT_FALSE(s.friction_preset);
+  const auto config = bc::paper_test_train();
+  bpl::TrainModel train(config.train, s);
+  EXPECT_NEAR(train.friction(0), 0.43 - 0.0003 * 140, 1e-9);
+}
