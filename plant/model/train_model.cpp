@@ -91,8 +91,9 @@ void TrainModel::step(const Targets& targets) noexcept {
   for (std::size_t c = 0; c < train_.car_count; ++c) {
     double target = 0;
     if (train_.cars[c].motor && scenario_.ed_enabled && !backup) {
-      const bool car_slides = axles_[c * 4].sliding || axles_[c * 4 + 1].sliding || axles_[c * 4 + 2].sliding ||
-                              axles_[c * 4 + 3].sliding;
+      constexpr std::size_t kAxlesPerCar = kBogiesPerCar * kAxlesPerBogie;
+      bool car_slides = false;
+      for (std::size_t a = c * kAxlesPerCar; a < (c + 1) * kAxlesPerCar; ++a) car_slides = car_slides || axles_[a].sliding;
       target = car_slides ? 0.0 : std::min(targets.ed_request_n[c], ed_physical_limit()(speed_));
     }
     ed_achieved_n_[c] += (target - ed_achieved_n_[c]) * (1 - std::exp(-dt / kEdTauS));
