@@ -281,9 +281,10 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   }
   if (s.degraded) mode = Mode::nominal;
 
+  // In emergency the correction is 0 and target_decel_ the emergency deceleration.
   const double decel = braking ? std::max(0.0, target_decel_ + correction) : 0.0;
-  const double force = emergency ? m.equivalent_total_kg * t.emergency_decel_mps2 : m.equivalent_total_kg * decel;
-  blend(in, braking ? finite_or(force, 0.0) : 0.0, m, speed, speed_ok);
+  const double force = finite_or(m.equivalent_total_kg * decel, 0.0);
+  blend(in, force, m, speed, speed_ok);
 
   s.mode = mode;
   s.brake_active = braking;
@@ -295,7 +296,7 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   s.reference_speed_mps = speed;
   s.nominal_mass_kg = m.equivalent_total_kg;
   s.nominal_force_n = nominal;
-  s.target_force_n = braking ? force : 0.0;
+  s.target_force_n = force;
   return out_;
 }
 

@@ -8,6 +8,9 @@ namespace brake::plant {
 namespace {
 
 namespace bp = brake::proto;
+// The control core and the protocol are independent; where they meet, their train sizes must agree.
+static_assert(bp::kMaxCars == control::kMaxCars && bp::kBogiesPerCar == control::kBogiesPerCar &&
+              bp::kAxlesPerBogie == control::kAxlesPerBogie);
 
 double wire(double value, const bp::SignalSpec& s) {
   const double q = std::round((value - s.offset) / s.factor) * s.factor + s.offset;

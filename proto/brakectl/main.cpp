@@ -15,20 +15,11 @@
 #include "brake/proto/codec.hpp"
 #include "brake/proto/dbc.hpp"
 #include "brake/proto/e2e.hpp"
+#include "brake/proto/names.hpp"
 
 namespace bp = brake::proto;
 
 namespace {
-
-std::string instance_name(const bp::MessageSpec& m, std::size_t instance) {
-  char buf[48];
-  return std::string(buf, bp::instance_name(m, instance, buf));
-}
-
-std::string sender_node(const bp::MessageSpec& m, std::size_t instance) {
-  char buf[32];
-  return std::string(buf, bp::sender_node(m, instance, buf));
-}
 
 std::string value_text(const bp::SignalSpec& s, double value) {
   for (const auto& v : s.values)
@@ -86,9 +77,9 @@ class Decoder {
       return;
     }
     const auto& m = *decoded.message;
-    text += " " + instance_name(m, decoded.instance) + " from " + sender_node(m, decoded.instance);
-    j["message"] = instance_name(m, decoded.instance);
-    j["sender"] = sender_node(m, decoded.instance);
+    text += " " + bp::instance_name(m, decoded.instance) + " from " + bp::sender_node(m, decoded.instance);
+    j["message"] = bp::instance_name(m, decoded.instance);
+    j["sender"] = bp::sender_node(m, decoded.instance);
     std::string e2e(bp::to_string(error));
     if (error == bp::FrameError::none) {
       const auto verdict = checkers_[static_cast<std::size_t>(m.kind)][decoded.instance].check(decoded.counter);

@@ -4,6 +4,7 @@
 #include <string_view>
 
 #include "brake/proto/catalogue.hpp"
+#include "brake/proto/names.hpp"
 
 namespace brake::proto {
 namespace {
@@ -13,16 +14,6 @@ std::string number(double v) {
   char buf[32];
   auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, end);
-}
-
-std::string node(const MessageSpec& m, std::size_t instance) {
-  char buf[32];
-  return std::string(buf, sender_node(m, instance, buf));
-}
-
-std::string message_name(const MessageSpec& m, std::size_t instance) {
-  char buf[48];
-  return std::string(buf, instance_name(m, instance, buf));
 }
 
 // Who listens: the gateway reads inputs; bogie units and the traction unit of
@@ -56,15 +47,15 @@ std::string make_dbc() {
   out += "NS_ :\n\tNS_DESC_\n\tCM_\n\tBA_DEF_\n\tBA_\n\tVAL_\n\tBA_DEF_DEF_\n\n";
   out += "BS_:\n\n";
   out += "BU_: Gateway Tcms";
-  for (std::size_t b = 0; b < kMaxBogies; ++b) out += " " + node(spec(MessageKind::bogie_feedback), b);
-  for (std::size_t c = 0; c < kMaxCars; ++c) out += " " + node(spec(MessageKind::ed_feedback), c);
+  for (std::size_t b = 0; b < kMaxBogies; ++b) out += " " + sender_node(spec(MessageKind::bogie_feedback), b);
+  for (std::size_t c = 0; c < kMaxCars; ++c) out += " " + sender_node(spec(MessageKind::ed_feedback), c);
   out += "\n\n";
 
   for (const auto& m : kCatalogue) {
     for (std::size_t i = 0; i < m.instances(); ++i) {
       const auto rx = receivers(m, i);
-      out += "\nBO_ " + std::to_string(m.id(i)) + " " + message_name(m, i) + ": " +
-             std::to_string(kFrameLength) + " " + node(m, i) + "\n";
+      out += "\nBO_ " + std::to_string(m.id(i)) + " " + instance_name(m, i) + ": " +
+             std::to_string(kFrameLength) + " " + sender_node(m, i) + "\n";
       out += " SG_ E2E_CRC : 0|8@1+ (1,0) [0|255] \"\" " + rx + "\n";
       out += " SG_ E2E_Counter : 8|4@1+ (1,0) [0|15] \"\" " + rx + "\n";
       for (const auto& s : m.signals) {

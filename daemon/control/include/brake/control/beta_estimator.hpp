@@ -17,7 +17,6 @@ class BetaEstimator {
   // One sample later by dt_s; nominal_decel = F_B_nom / M_nom. Returns beta_hat.
   double update(double speed_mps, double nominal_decel_mps2, double dt_s) noexcept;
   double beta_hat() const noexcept { return -lambda_ * speed_ + phi_; }
-  double lambda() const noexcept { return lambda_; }
 
  private:
   double lambda_;

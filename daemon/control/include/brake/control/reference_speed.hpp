@@ -23,7 +23,6 @@ class ReferenceSpeed {
   double speed_mps() const noexcept { return speed_; }
   // Low-pass filtered -dv/dt of the reference, for the status and the PI mode.
   double decel_mps2() const noexcept { return decel_; }
-  bool initialised() const noexcept { return initialised_; }
 
  private:
   double decel_limit_;
