@@ -39,19 +39,20 @@ Config paper_test_train() {
 
 std::vector<std::string> validate(const Config& config) {
   std::vector<std::string> errors;
-  auto require = [&](bool ok, const char* key, const char* what) {
-    if (!ok) errors.push_back(std::string(key) + ": " + what);
+  auto require = [&](bool ok, const std::string& key, const char* what) {
+    if (!ok) errors.push_back(key + ": " + what);
   };
   const auto& t = config.train;
   const auto& k = config.control;
   require(t.car_count >= 1 && t.car_count <= kMaxCars, "train.cars", "1 to 8 cars");
   for (std::size_t i = 0; i < t.car_count && i < kMaxCars; ++i) {
-    require(t.cars[i].tare_mass_kg > 1000 && t.cars[i].tare_mass_kg < 200e3, "train.cars.tare_mass_kg",
+    const std::string car = "train.cars[" + std::to_string(i) + "].";
+    require(t.cars[i].tare_mass_kg > 1000 && t.cars[i].tare_mass_kg < 200e3, car + "tare_mass_kg",
             "between 1 t and 200 t");
-    require(t.cars[i].aw3_payload_kg >= 0 && t.cars[i].aw3_payload_kg < 100e3, "train.cars.aw3_payload_kg",
+    require(t.cars[i].aw3_payload_kg >= 0 && t.cars[i].aw3_payload_kg < 100e3, car + "aw3_payload_kg",
             "between 0 and 100 t");
     require(t.cars[i].rotating_mass_factor >= 0 && t.cars[i].rotating_mass_factor < 0.5,
-            "train.cars.rotating_mass_factor", "between 0 and 0.5");
+            car + "rotating_mass_factor", "between 0 and 0.5");
   }
   const auto& b = t.brake;
   require(b.cylinders_per_bogie >= 1 && b.cylinders_per_bogie <= 8, "brake.cylinders_per_bogie", "1 to 8");
@@ -65,7 +66,7 @@ std::vector<std::string> validate(const Config& config) {
   require(b.preset_friction_trailer > 0.05 && b.preset_friction_trailer < 1, "brake.preset_friction_trailer",
           "between 0.05 and 1");
   require(t.load.air_spring_aw3_pa > t.load.air_spring_aw0_pa && t.load.air_spring_aw0_pa > 0,
-          "load.air_spring_aw3_pa", "above air_spring_aw0_pa, both positive");
+          "load.air_spring_aw3_kpa", "above air_spring_aw0_kpa, both positive");
   require(!t.full_service_decel.empty(), "curves.full_service", "at least one point");
   for (const auto& p : t.full_service_decel.points())
     require(p.y > 0 && p.y <= 2.0, "curves.full_service", "decelerations in (0, 2] m/s^2");

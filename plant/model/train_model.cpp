@@ -17,7 +17,6 @@ constexpr double kPressureNoisePa = 1.5e3;    // 0.15 % of a 1 MPa transducer
 constexpr double kLoadNoisePa = 2e3;
 constexpr double kEdNoiseN = 300;
 constexpr double kEdTauS = 0.15;              // traction unit's force response
-constexpr double kBackupAfterS = 0.025;       // bogie units: targets older than 2.5 periods are stale
 // Wheel-slide protection: dump when an axle is this much slower than the fastest one.
 constexpr double kWspDumpSlipMps = 0.5;
 constexpr double kWspDumpSlipRatio = 0.04;
@@ -84,8 +83,7 @@ double TrainModel::backup_pressure_pa(std::size_t bogie) const noexcept {
 
 void TrainModel::step(const Targets& targets) noexcept {
   const double dt = kStep;
-  stale_for_s_ = targets.fresh ? 0.0 : stale_for_s_ + dt;
-  const bool backup = stale_for_s_ > kBackupAfterS;
+  const bool backup = !targets.fresh;
 
   // Traction units: ED follows the request with a lag, within what it can give now.
   for (std::size_t c = 0; c < train_.car_count; ++c) {

@@ -97,4 +97,25 @@ PackResult pack(const MessageSpec& message, std::size_t instance, std::uint8_t c
   return {true, 0};
 }
 
+double saturate(const SignalSpec& signal, double value) noexcept {
+  if (std::isnan(value)) value = 0;
+  return std::fmin(std::fmax(value, signal.minimum), signal.maximum);
+}
+
+PackResult pack_saturated(const MessageSpec& message, std::size_t instance, std::uint8_t counter,
+                          std::span<const double> values, Frame& out) noexcept {
+  if (values.size() != message.signals.size()) return {false, 0};
+  std::array<double, kMaxSignals> saturated{};
+  for (std::size_t i = 0; i < values.size(); ++i) saturated[i] = saturate(message.signals[i], values[i]);
+  return pack(message, instance, counter, std::span<const double>(saturated.data(), values.size()), out);
+}
+
+Frame pack_next(const MessageSpec& message, std::size_t instance, std::uint8_t& counter,
+                std::span<const double> values) noexcept {
+  Frame frame;
+  pack_saturated(message, instance, counter, values, frame);
+  counter = static_cast<std::uint8_t>((counter + 1) % kCounterModulo);
+  return frame;
+}
+
 }  // namespace brake::proto

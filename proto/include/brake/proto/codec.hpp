@@ -39,6 +39,19 @@ struct PackResult {
 PackResult pack(const MessageSpec& message, std::size_t instance, std::uint8_t counter,
                 std::span<const double> values, Frame& out) noexcept;
 
+// `value` brought into the signal's range; NaN becomes the in-range value nearest 0.
+double saturate(const SignalSpec& signal, double value) noexcept;
+// pack() after saturating every value: for senders whose values come from
+// sensors, models or the controller, where a value the wire cannot carry must
+// become the nearest one it can (a clamped pressure), never a lost frame.
+// Only a wrong value count or instance fails, and then `out` is unchanged.
+PackResult pack_saturated(const MessageSpec& message, std::size_t instance, std::uint8_t counter,
+                          std::span<const double> values, Frame& out) noexcept;
+
+// A sender's next frame: pack_saturated() with the sender's alive counter, which then advances.
+Frame pack_next(const MessageSpec& message, std::size_t instance, std::uint8_t& counter,
+                std::span<const double> values) noexcept;
+
 // The CRC a frame with this ID and payload must carry in byte 0.
 std::uint8_t e2e_crc(std::uint32_t id, const std::array<std::uint8_t, 8>& data) noexcept;
 

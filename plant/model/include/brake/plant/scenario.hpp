@@ -3,10 +3,10 @@
 // sensors report, the track, and the brake command. Parsed from TOML files
 // (plant/scenarios/*.toml, schema in plant/scenarios/README.md).
 #include <filesystem>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "brake/config/toml_reader.hpp"
 #include "brake/control/curve.hpp"
 #include "brake/control/controller.hpp"
 
@@ -46,9 +46,7 @@ struct Scenario {
   double time_limit_s = 200;
 };
 
-struct ScenarioError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using ScenarioError = config::ConfigError;
 
 // Throws ScenarioError "FILE:LINE: KEY: what is wrong".
 Scenario parse_scenario(std::string_view toml_text, const std::string& file_name);

@@ -22,7 +22,7 @@ using control::kMaxCars;
 struct Targets {
   std::array<double, kMaxBogies> pressure_pa{};
   std::array<double, kMaxCars> ed_request_n{};
-  bool fresh = false;  // a target arrived within the bogie units' timeout
+  bool fresh = false;  // false: the targets are stale and the bogie units brake on their local backup
 };
 
 struct BogieReadings {
@@ -85,7 +85,6 @@ class TrainModel {
   std::array<BrakeCylinder, kMaxBogies> cylinders_;
   std::array<Axle, kMaxBogies * kAxlesPerBogie> axles_{};
   std::array<double, kMaxCars> ed_achieved_n_{};
-  double stale_for_s_ = 0;
   std::array<BogieReadings, kMaxBogies> bogie_readings_{};
   std::array<EdReadings, kMaxCars> ed_readings_{};
   std::mt19937 rng_;

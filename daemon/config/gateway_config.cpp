@@ -1,0 +1,132 @@
+#include "brake/config/gateway_config.hpp"
+
+#include <cmath>
+
+namespace brake::config {
+namespace {
+
+constexpr double kKmh = 1 / 3.6;
+
+// The schema: every key the file may have.
+const std::vector<std::string>& known_keys() {
+  static const std::vector<std::string> keys = {
+      "can.interface",
+      "realtime.priority", "realtime.cpu", "realtime.lock_memory",
+      "timeouts.command_ms", "timeouts.feedback_ms", "timeouts.ed_ms",
+      "control.mode", "control.period_ms", "control.lambda_per_s", "control.delay_s", "control.dead_zone_mps2",
+      "control.beta_limit_mps2", "control.slide_hold_s", "control.pi_kp", "control.pi_ki", "control.pi_limit_mps2",
+      "control.measured_decel_tau_s", "control.reference_decel_limit_mps2", "control.reference_accel_limit_mps2",
+      "train.cars[].motor", "train.cars[].tare_mass_kg", "train.cars[].aw3_payload_kg",
+      "train.cars[].rotating_mass_factor",
+      "brake.cylinders_per_bogie", "brake.cylinder_area_m2", "brake.spring_force_n", "brake.brake_ratio",
+      "brake.efficiency", "brake.preset_friction_motor", "brake.preset_friction_trailer",
+      "load.air_spring_aw0_kpa", "load.air_spring_aw3_kpa",
+      "curves.full_service", "curves.fast_decel_mps2", "curves.emergency_decel_mps2", "curves.ed_capability",
+      "limits.max_cylinder_pressure_kpa", "limits.jerk_limit_mps3", "limits.pressure_rate_limit_kpa_per_s",
+      "limits.design_adhesion"};
+  return keys;
+}
+
+// Curves are written in km/h (and kN), as brake engineers read them.
+control::Curve curve(const Reader& r, const std::string& key, const control::Curve& fallback, double y_scale,
+                     double y_hi) {
+  auto points = r.pairs(key, 0, 0, y_hi);
+  if (points.empty()) {
+    if (r.find(key)) r.fail(key, "at least one point");
+    return fallback;
+  }
+  for (auto& p : points) p = {p.x * kKmh, p.y * y_scale};
+  control::Curve c;
+  c.assign(points);  // pairs() checked the count and order
+  return c;
+}
+
+}  // namespace
+
+GatewayConfig parse_gateway_config(std::string_view toml_text, const std::string& file_name) {
+  const toml::table root = parse_toml(toml_text, file_name);
+  const Reader r(root, file_name);
+  r.only_known_keys(known_keys());
+  GatewayConfig g;
+  g.interface = r.text("can.interface", g.interface);
+  if (g.interface.empty() || g.interface.size() >= 16 || g.interface.find('/') != std::string::npos)
+    r.fail("can.interface", "a network interface name (at most 15 characters)");
+
+  g.realtime.priority = static_cast<int>(r.integer("realtime.priority", g.realtime.priority, 0, 99));
+  g.realtime.cpu = static_cast<int>(r.integer("realtime.cpu", g.realtime.cpu, -1, 1023));
+  g.realtime.lock_memory = r.boolean("realtime.lock_memory", g.realtime.lock_memory);
+
+  auto& k = g.control.control;
+  constexpr control::Mode kModes[] = {control::Mode::nominal, control::Mode::decel, control::Mode::pi};
+  k.mode = kModes[r.choice("control.mode", 1, {"nominal", "decel", "pi"})];
+  k.period_s = static_cast<double>(r.integer("control.period_ms", 10, 1, 100)) * 1e-3;
+  auto timeout = [&](const char* key, double fallback_s) {
+    const double s = static_cast<double>(r.integer(key, std::lround(fallback_s * 1e3), 1, 10000)) * 1e-3;
+    if (s < k.period_s) r.fail(key, "shorter than one control period");
+    return s;
+  };
+  g.timeouts.command_s = timeout("timeouts.command_ms", g.timeouts.command_s);
+  g.timeouts.feedback_s = timeout("timeouts.feedback_ms", g.timeouts.feedback_s);
+  g.timeouts.ed_s = timeout("timeouts.ed_ms", g.timeouts.ed_s);
+
+  // Ranges here only keep values finite and sane; control::validate() below has the engineering limits.
+  auto num = [&](const std::string& key, double fallback) { return r.number(key, fallback, -1e9, 1e9); };
+  k.lambda_per_s = num("control.lambda_per_s", k.lambda_per_s);
+  k.delay_s = num("control.delay_s", k.delay_s);
+  k.dead_zone_mps2 = num("control.dead_zone_mps2", k.dead_zone_mps2);
+  k.beta_limit_mps2 = num("control.beta_limit_mps2", k.beta_limit_mps2);
+  k.slide_hold_s = num("control.slide_hold_s", k.slide_hold_s);
+  k.pi_kp = num("control.pi_kp", k.pi_kp);
+  k.pi_ki = num("control.pi_ki", k.pi_ki);
+  k.pi_limit_mps2 = num("control.pi_limit_mps2", k.pi_limit_mps2);
+  k.measured_decel_tau_s = num("control.measured_decel_tau_s", k.measured_decel_tau_s);
+  k.reference_decel_limit_mps2 = num("control.reference_decel_limit_mps2", k.reference_decel_limit_mps2);
+  k.reference_accel_limit_mps2 = num("control.reference_accel_limit_mps2", k.reference_accel_limit_mps2);
+
+  auto& t = g.control.train;
+  if (const auto cars = r.array_size("train.cars"); cars > 0) {
+    if (cars > control::kMaxCars) r.fail("train.cars", "1 to 8 cars");
+    t.car_count = cars;
+    for (std::size_t i = 0; i < cars; ++i) {
+      const std::string car = "train.cars[" + std::to_string(i) + "].";
+      if (!r.find(car + "motor")) r.fail("train.cars", "car " + std::to_string(i + 1) + " needs motor = true|false");
+      t.cars[i] = {.motor = r.boolean(car + "motor", false),
+                   .tare_mass_kg = num(car + "tare_mass_kg", 35000),
+                   .aw3_payload_kg = num(car + "aw3_payload_kg", 10000),
+                   .rotating_mass_factor = num(car + "rotating_mass_factor", t.cars[i].motor ? 0.10 : 0.06)};
+    }
+  }
+  auto& b = t.brake;
+  b.cylinders_per_bogie = static_cast<int>(r.integer("brake.cylinders_per_bogie", b.cylinders_per_bogie, 1, 8));
+  b.cylinder_area_m2 = num("brake.cylinder_area_m2", b.cylinder_area_m2);
+  b.spring_force_n = num("brake.spring_force_n", b.spring_force_n);
+  b.brake_ratio = num("brake.brake_ratio", b.brake_ratio);
+  b.efficiency = num("brake.efficiency", b.efficiency);
+  b.preset_friction_motor = num("brake.preset_friction_motor", b.preset_friction_motor);
+  b.preset_friction_trailer = num("brake.preset_friction_trailer", b.preset_friction_trailer);
+  t.load.air_spring_aw0_pa = num("load.air_spring_aw0_kpa", t.load.air_spring_aw0_pa * 1e-3) * 1e3;
+  t.load.air_spring_aw3_pa = num("load.air_spring_aw3_kpa", t.load.air_spring_aw3_pa * 1e-3) * 1e3;
+  t.full_service_decel = curve(r, "curves.full_service", t.full_service_decel, 1, 2.0);
+  t.ed_capability_per_motor_car = curve(r, "curves.ed_capability", t.ed_capability_per_motor_car, 1e3, 400);
+  t.fast_decel_mps2 = num("curves.fast_decel_mps2", t.fast_decel_mps2);
+  t.emergency_decel_mps2 = num("curves.emergency_decel_mps2", t.emergency_decel_mps2);
+  t.max_cylinder_pressure_pa = num("limits.max_cylinder_pressure_kpa", t.max_cylinder_pressure_pa * 1e-3) * 1e3;
+  t.jerk_limit_mps3 = num("limits.jerk_limit_mps3", t.jerk_limit_mps3);
+  t.pressure_rate_limit_pa_per_s =
+      num("limits.pressure_rate_limit_kpa_per_s", t.pressure_rate_limit_pa_per_s * 1e-3) * 1e3;
+  t.design_adhesion = num("limits.design_adhesion", t.design_adhesion);
+
+  const auto errors = control::validate(g.control);
+  if (!errors.empty()) {
+    const auto& e = errors.front();
+    const auto colon = e.find(": ");
+    r.fail(e.substr(0, colon), e.substr(colon + 2));  // at the key's line when the file has it
+  }
+  return g;
+}
+
+GatewayConfig load_gateway_config(const std::filesystem::path& file) {
+  return parse_gateway_config(read_file(file), file.string());
+}
+
+}  // namespace brake::config

@@ -1,0 +1,80 @@
+#include "brake/gateway/gateway.hpp"
+
+#include "brake/proto/codec.hpp"
+
+namespace brake::gateway {
+namespace {
+
+namespace bp = brake::proto;
+// The control core and the protocol are independent; here they meet, so their train sizes must agree.
+static_assert(bp::kMaxCars == control::kMaxCars && bp::kBogiesPerCar == control::kBogiesPerCar &&
+              bp::kAxlesPerBogie == control::kAxlesPerBogie);
+
+// The wire's counters are 8 bits wide and wrap.
+double wrapping(std::uint64_t count) { return static_cast<double>(count % 256); }
+
+bp::GatewayMode wire_mode(control::Mode mode) {
+  switch (mode) {
+    case control::Mode::nominal: return bp::GatewayMode::nominal;
+    case control::Mode::decel: return bp::GatewayMode::decel;
+    case control::Mode::pi: return bp::GatewayMode::pi;
+  }
+  return bp::GatewayMode::nominal;
+}
+
+}  // namespace
+
+Gateway::Gateway(const control::Config& config, const Timeouts& timeouts)
+    : controller_(config), inputs_(controller_.config().train, timeouts) {}
+
+void Gateway::receive(const proto::Frame& frame, double now_s) noexcept {
+  const auto before = inputs_.rejections().total();
+  inputs_.receive(frame, now_s);
+  if (inputs_.rejections().total() != before) health_.frame_rejected(now_s);
+}
+
+bp::Frame Gateway::status_frame(const control::Status& s, bool offline) noexcept {
+  namespace g = bp::gateway_status;
+  std::array<double, g::count> v{};
+  v[g::mode] = static_cast<double>(offline ? bp::GatewayMode::offline : wire_mode(s.mode));
+  v[g::beta_hat] = s.beta_hat;
+  v[g::beta_hat_final] = s.beta_hat_final;
+  v[g::target_decel] = s.target_decel_mps2;
+  v[g::measured_decel] = s.measured_decel_mps2;
+  v[g::brake_active] = s.brake_active ? 1 : 0;
+  v[g::degraded] = s.degraded ? 1 : 0;
+  return bp::pack_next(bp::spec(bp::MessageKind::gateway_status), 0, status_counter_, v);
+}
+
+std::span<const proto::Frame> Gateway::step(double now_s) noexcept {
+  const auto& out = controller_.step(inputs_.snapshot(now_s));
+  const auto& train = controller_.config().train;
+  std::size_t n = 0;
+  for (std::size_t c = 0; c < train.car_count; ++c) {
+    namespace t = bp::car_target;
+    std::array<double, t::count> v{};
+    v[t::bogie1_target_pressure] = out.target_pressure_pa[bp::bogie_instance(c, 0)];
+    v[t::bogie2_target_pressure] = out.target_pressure_pa[bp::bogie_instance(c, 1)];
+    v[t::ed_force_request] = out.ed_request_n[c];
+    v[t::emergency] = out.emergency ? 1 : 0;
+    frames_[n++] = bp::pack_next(bp::spec(bp::MessageKind::car_target), c, car_target_counters_[c], v);
+  }
+  frames_[n++] = status_frame(out.status, false);
+
+  fault_flags_ = health_.fault_flags(out.status.faults, now_s);
+  const auto& k = health_.counters();
+  namespace h = bp::gateway_health;
+  std::array<double, h::count> v{};
+  v[h::fault_flags] = fault_flags_;
+  v[h::rejected_frames] = wrapping(k.rejected_frames);
+  v[h::overruns] = wrapping(k.overruns);
+  v[h::bus_errors] = wrapping(k.bus_errors);
+  v[h::tx_dropped] = wrapping(k.tx_dropped);
+  v[h::restarts] = wrapping(k.restarts);
+  frames_[n++] = bp::pack_next(bp::spec(bp::MessageKind::gateway_health), 0, health_counter_, v);
+  return {frames_.data(), n};
+}
+
+proto::Frame Gateway::offline_status() noexcept { return status_frame(controller_.outputs().status, true); }
+
+}  // namespace brake::gateway

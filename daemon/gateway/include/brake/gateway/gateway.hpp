@@ -1,0 +1,54 @@
+#pragma once
+// One control period of the gateway as the daemon and brake-sim both run it:
+// frames in (decoded, E2E-checked, timed out), the controller's step, frames
+// out (CarTarget per car, GatewayStatus, GatewayHealth). Pure: no sockets, no
+// clock, no heap after construction.
+#include <array>
+#include <cstdint>
+#include <span>
+
+#include "brake/control/controller.hpp"
+#include "brake/gateway/health.hpp"
+#include "brake/gateway/input_image.hpp"
+#include "brake/proto/frame.hpp"
+
+namespace brake::gateway {
+
+class Gateway {
+ public:
+  static constexpr std::size_t kMaxOutputFrames = control::kMaxCars + 2;
+
+  // Throws std::invalid_argument on an invalid configuration.
+  Gateway(const control::Config& config, const Timeouts& timeouts);
+  Gateway(const Gateway&) = delete;
+  Gateway& operator=(const Gateway&) = delete;
+
+  // A frame from the bus; a rejected input is counted in the health.
+  void receive(const proto::Frame& frame, double now_s) noexcept;
+  // One control period: the frames to send now.
+  std::span<const proto::Frame> step(double now_s) noexcept;
+  // The status frame to send last on shutdown: mode offline.
+  proto::Frame offline_status() noexcept;
+
+  Health& health() noexcept { return health_; }
+  const Health& health() const noexcept { return health_; }
+  const InputImage& inputs() const noexcept { return inputs_; }
+  const control::Outputs& outputs() const noexcept { return controller_.outputs(); }
+  const control::Config& config() const noexcept { return controller_.config(); }
+  // GatewayHealth.fault_flags of the last step.
+  std::uint16_t fault_flags() const noexcept { return fault_flags_; }
+
+ private:
+  proto::Frame status_frame(const control::Status& status, bool offline) noexcept;
+
+  control::Controller controller_;
+  InputImage inputs_;
+  Health health_;
+  std::array<std::uint8_t, control::kMaxCars> car_target_counters_{};
+  std::uint8_t status_counter_ = 0;
+  std::uint8_t health_counter_ = 0;
+  std::uint16_t fault_flags_ = 0;
+  std::array<proto::Frame, kMaxOutputFrames> frames_{};
+};
+
+}  // namespace brake::gateway

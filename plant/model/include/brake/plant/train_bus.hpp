@@ -1,0 +1,51 @@
+#pragma once
+// The train's side of the bus: the TCMS playing the scenario's brake command,
+// the bogie units and traction units reporting the model's sensor readings,
+// and the bogie units receiving their target pressures, which they consider
+// stale (and brake on their local backup) after a timeout. Frames through the
+// protocol codec, as on CAN. Pure: time is an argument, no heap.
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <span>
+
+#include "brake/plant/train_model.hpp"
+#include "brake/proto/e2e.hpp"
+#include "brake/proto/frame.hpp"
+
+namespace brake::plant {
+
+class TrainBus {
+ public:
+  static constexpr std::size_t kMaxFrames = 1 + kMaxBogies + kMaxCars;
+  static constexpr double kTargetTimeoutS = 0.025;  // 2.5 periods: backup within 3 periods of a lost gateway
+
+  TrainBus(const control::TrainConfig& train, const Scenario& scenario) noexcept;
+
+  // The frames the train sends this period: BrakeCommand (release while
+  // `braking` is false), BogieFeedback per bogie, EdFeedback per motor car.
+  std::span<const proto::Frame> frames(const TrainModel& model, bool braking) noexcept;
+  // CarTarget frames are applied; GatewayStatus is remembered; the rest is ignored.
+  void receive(const proto::Frame& frame, double now_s) noexcept;
+  // The targets the bogie units act on at `now_s`: fresh only while every car's target is.
+  Targets targets(double now_s) const noexcept;
+
+  std::uint64_t rejected_frames() const noexcept { return rejected_; }
+  // GatewayStatus.mode of the last status frame, as proto::GatewayMode; -1 before any.
+  int gateway_mode() const noexcept { return gateway_mode_; }
+
+ private:
+  const control::TrainConfig* train_;
+  const Scenario* scenario_;
+  std::uint8_t command_counter_ = 0;
+  std::array<std::uint8_t, kMaxBogies> bogie_counters_{};
+  std::array<std::uint8_t, kMaxCars> ed_counters_{};
+  std::array<proto::CounterChecker, kMaxCars> target_checkers_{};
+  std::array<double, kMaxCars> target_time_s_{};
+  Targets targets_{};
+  std::uint64_t rejected_ = 0;
+  int gateway_mode_ = -1;
+  std::array<proto::Frame, kMaxFrames> frames_{};
+};
+
+}  // namespace brake::plant
