@@ -3,6 +3,7 @@
 #include <linux/can.h>
 #include <linux/can/raw.h>
 #include <net/if.h>
+#include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -111,6 +112,12 @@ ReceiveResult CanSocket::receive(Received& out) noexcept {
   }
   out.error_class = 0;
   return ReceiveResult::frame;
+}
+
+bool CanSocket::interface_up() const noexcept {
+  ifreq request{};
+  interface_.copy(request.ifr_name, IFNAMSIZ - 1);
+  return ioctl(fd_, SIOCGIFFLAGS, &request) == 0 && (request.ifr_flags & IFF_UP);
 }
 
 }  // namespace brake::socketcan

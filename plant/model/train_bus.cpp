@@ -71,7 +71,8 @@ void TrainBus::receive(const proto::Frame& frame, double now_s) noexcept {
     return;
   }
   if (d.message->kind == bp::MessageKind::gateway_status) {
-    gateway_mode_ = static_cast<int>(d.values[bp::gateway_status::mode]);
+    namespace s = bp::gateway_status;
+    gateway_ = {static_cast<int>(d.values[s::mode]), d.values[s::beta_hat], d.values[s::beta_hat_final]};
     return;
   }
   if (d.message->kind != bp::MessageKind::car_target || d.instance >= train_->car_count) return;

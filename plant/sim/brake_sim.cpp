@@ -5,41 +5,17 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <map>
-#include <nlohmann/json.hpp>
 
 #include "brake/plant/lockstep.hpp"
 #include "paper_figures.hpp"
-#include "svg_plot.hpp"
+#include "report.hpp"
 
 namespace bc = brake::control;
 namespace bpl = brake::plant;
 
 namespace {
-
-const char* mode_name(bc::Mode m) { return m == bc::Mode::nominal ? "nominal" : m == bc::Mode::decel ? "decel" : "pi"; }
-
-nlohmann::json to_json(const std::string& scenario, bc::Mode mode, const bpl::Metrics& m) {
-  return {{"scenario", scenario},       {"mode", mode_name(mode)},
-          {"avg_decel_diff", m.avg_decel_diff}, {"max_inst_decel_diff", m.max_inst_decel_diff},
-          {"valve_actions", m.valve_actions},   {"stop_distance_m", m.stop_distance_m},
-          {"stop_time_s", m.stop_time_s},       {"slide_time_s", m.slide_time_s},
-          {"wsp_dumps", m.wsp_dumps},           {"stopped", m.stopped}};
-}
-
-void write_csv(const std::string& file, const std::vector<bpl::TracePoint>& trace) {
-  std::ofstream out(file);
-  out << "time_s,speed_mps,decel_mps2,target_decel_mps2,beta_hat,beta_hat_final\n";
-  for (const auto& p : trace)
-    out << p.time_s << "," << p.speed_mps << "," << p.decel_mps2 << "," << p.target_decel_mps2 << "," << p.beta_hat
-        << "," << p.beta_hat_final << "\n";
-}
-
-void write_plot(const std::string& file, const std::string& title, const std::vector<bpl::PlotSeries>& series) {
-  std::ofstream(file) << bpl::deceleration_svg(title, series);
-}
 
 const std::vector<std::string> kMatrix = {
     "table2-full-service-pneumatic", "table2-fast-blended", "friction-0.5", "friction-speed", "uphill-25",
@@ -62,11 +38,11 @@ int run_all(const std::filesystem::path& dir, bool json, const std::string& plot
     const auto d = bpl::run_lockstep(scenario, bc::Mode::decel, config, plot);
     const auto n = bpl::run_lockstep(scenario, bc::Mode::nominal, config, plot);
     if (plot)
-      write_plot(plot_dir + "/" + name + ".svg", name + " (" + scenario.paper_reference + ")",
+      bpl::write_plot(plot_dir + "/" + name + ".svg", name + " (" + scenario.paper_reference + ")",
                  {{"decel", &d.trace}, {"nominal", &n.trace}});
     if (json) {
-      std::cout << to_json(name, bc::Mode::decel, d.metrics).dump() << "\n"
-                << to_json(name, bc::Mode::nominal, n.metrics).dump() << "\n";
+      std::cout << bpl::metrics_json(name, "decel", d.metrics).dump() << "\n"
+                << bpl::metrics_json(name, "nominal", n.metrics).dump() << "\n";
       continue;
     }
     const auto paper = bpl::paper_row(name);
@@ -119,22 +95,19 @@ int main(int argc, char** argv) {
     const auto mode = mode_text == "nominal" ? bc::Mode::nominal : mode_text == "pi" ? bc::Mode::pi : bc::Mode::decel;
     const auto config = bc::paper_test_train();
     const auto run = bpl::run_lockstep(scenario, mode, config, !csv.empty() || !plot.empty());
-    if (!csv.empty()) write_csv(csv, run.trace);
+    if (!csv.empty()) bpl::write_csv(csv, run.trace);
     if (!plot.empty()) {
       const auto n = bpl::run_lockstep(scenario, bc::Mode::nominal, config, true);
       const auto d = bpl::run_lockstep(scenario, bc::Mode::decel, config, true);
       const auto p = bpl::run_lockstep(scenario, bc::Mode::pi, config, true);
-      write_plot(plot, scenario.name + " (" + scenario.paper_reference + ")",
+      bpl::write_plot(plot, scenario.name + " (" + scenario.paper_reference + ")",
                  {{"decel", &d.trace}, {"nominal", &n.trace}, {"pi", &p.trace}});
     }
     const auto& m = run.metrics;
     if (json) {
-      std::cout << to_json(scenario.name, mode, m).dump() << "\n";
+      std::cout << bpl::metrics_json(scenario.name, mode_text, m).dump() << "\n";
     } else {
-      std::printf("%s %s: avg_decel_diff %+.4f m/s^2, max_inst_decel_diff %+.4f m/s^2, valve_actions %u, "
-                  "stop %.1f m in %.1f s, slide %.1f s, wsp_dumps %u\n",
-                  scenario.name.c_str(), mode_name(mode), m.avg_decel_diff, m.max_inst_decel_diff, m.valve_actions,
-                  m.stop_distance_m, m.stop_time_s, m.slide_time_s, m.wsp_dumps);
+      std::cout << bpl::metrics_line(scenario.name, mode_text, m) << "\n";
     }
     return m.stopped ? 0 : 3;
   } catch (const bpl::ScenarioError& e) {

@@ -4,7 +4,7 @@
 #include <cstring>
 #include <limits>
 
-#include "alloc_counter.hpp"
+#include "brake/runtime/alloc_counter.hpp"
 #include "brake/control/controller.hpp"
 
 namespace bc = brake::control;
@@ -294,7 +294,7 @@ TEST(Controller, StepAllocatesNothingAndIsDeterministic) {
   PointMassLoop a, b;
   a.true_friction_motor = b.true_friction_motor = 0.45;
   bc::Controller ca(a.config), cb(b.config);
-  const long before = brake::test::heap_allocations.load();
+  const long before = brake::runtime::heap_allocations.load();
   for (int k = 0; k < 100000; ++k) {
     if (k % 1500 == 0) a.speed = b.speed = 22.2;  // keep braking from speed, through every phase
     const auto& oa = ca.step(a.inputs());
@@ -303,5 +303,5 @@ TEST(Controller, StepAllocatesNothingAndIsDeterministic) {
     a.advance(oa);
     b.advance(ob);
   }
-  EXPECT_EQ(brake::test::heap_allocations.load() - before, 0);
+  EXPECT_EQ(brake::runtime::heap_allocations.load() - before, 0);
 }

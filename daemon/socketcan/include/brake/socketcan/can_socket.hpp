@@ -63,6 +63,8 @@ class CanSocket {
 
   SendResult send(const proto::Frame& frame) noexcept;
   ReceiveResult receive(Received& out) noexcept;
+  // The interface exists and is administratively up (SIOCGIFFLAGS on this socket).
+  bool interface_up() const noexcept;
   // Errno of the last `error` result, for the log.
   int last_errno() const noexcept { return last_errno_; }
 

@@ -15,6 +15,13 @@
 
 namespace brake::plant {
 
+// What the last GatewayStatus said, for traces and reports.
+struct GatewayView {
+  int mode = -1;  // proto::GatewayMode; -1 before any status frame
+  double beta_hat = 0;
+  double beta_hat_final = 0;
+};
+
 class TrainBus {
  public:
   static constexpr std::size_t kMaxFrames = 1 + kMaxBogies + kMaxCars;
@@ -31,8 +38,7 @@ class TrainBus {
   Targets targets(double now_s) const noexcept;
 
   std::uint64_t rejected_frames() const noexcept { return rejected_; }
-  // GatewayStatus.mode of the last status frame, as proto::GatewayMode; -1 before any.
-  int gateway_mode() const noexcept { return gateway_mode_; }
+  const GatewayView& gateway() const noexcept { return gateway_; }
 
  private:
   const control::TrainConfig* train_;
@@ -44,7 +50,7 @@ class TrainBus {
   std::array<double, kMaxCars> target_time_s_{};
   Targets targets_{};
   std::uint64_t rejected_ = 0;
-  int gateway_mode_ = -1;
+  GatewayView gateway_;
   std::array<proto::Frame, kMaxFrames> frames_{};
 };
 

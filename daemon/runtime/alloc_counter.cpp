@@ -1,14 +1,14 @@
-#include "alloc_counter.hpp"
+#include "brake/runtime/alloc_counter.hpp"
 
 #include <cstdlib>
 #include <new>
 
-namespace brake::test {
+namespace brake::runtime {
 std::atomic<long> heap_allocations{0};
 }
 
 void* operator new(std::size_t size) {
-  brake::test::heap_allocations.fetch_add(1, std::memory_order_relaxed);
+  brake::runtime::heap_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(size ? size : 1)) return p;
   throw std::bad_alloc();
 }

@@ -1,0 +1,200 @@
+#include "gateway_service.hpp"
+
+#include <cinttypes>
+#include <cstdio>
+#include <cstring>
+
+#include "brake/proto/catalogue.hpp"
+#include "brake/runtime/alloc_counter.hpp"
+
+namespace brake::gatewayd {
+namespace {
+
+namespace bp = brake::proto;
+using socketcan::ReceiveResult;
+using socketcan::SendResult;
+
+constexpr double kReopenIntervalS = 0.1;
+
+// Kernel filters: only the gateway's inputs reach the socket.
+std::vector<socketcan::Filter> input_filters() {
+  std::vector<socketcan::Filter> filters;
+  for (const auto& m : bp::kCatalogue) {
+    if (m.sender == bp::Sender::gateway) continue;
+    filters.push_back(socketcan::Filter::standard(m.base_id, m.addressing == bp::Addressing::single ? 0x7FF : 0x700));
+  }
+  return filters;
+}
+
+const char* mode_name(control::Mode mode) {
+  switch (mode) {
+    case control::Mode::nominal: return "nominal";
+    case control::Mode::decel: return "decel";
+    case control::Mode::pi: return "pi";
+  }
+  return "?";
+}
+
+// "command_stale speed_stale" into `out`; "none" without faults.
+void describe_faults(std::uint16_t flags, std::span<char> out) {
+  std::size_t n = 0;
+  out[0] = '\0';
+  for (const auto& bit : bp::kFaultBitNames) {
+    if (!(flags & (1u << bit.value))) continue;
+    const int w = std::snprintf(out.data() + n, out.size() - n, "%s%.*s", n ? " " : "",
+                                static_cast<int>(bit.name.size()), bit.name.data());
+    if (w < 0 || static_cast<std::size_t>(w) >= out.size() - n) break;
+    n += static_cast<std::size_t>(w);
+  }
+  if (n == 0) std::snprintf(out.data(), out.size(), "none");
+}
+
+}  // namespace
+
+GatewayService::GatewayService(boost::asio::io_context& io, const config::GatewayConfig& config, spdlog::logger& log)
+    : config_(config),
+      log_(log),
+      gateway_(config.control, config.timeouts),
+      channel_(io, config.interface, input_filters(), socketcan::error_all),
+      timer_(io, std::chrono::nanoseconds(std::llround(config.control.control.period_s * 1e9))),
+      period_s_(config.control.control.period_s) {}
+
+long GatewayService::loop_allocations() const noexcept {
+  return ready_ ? runtime::heap_allocations.load() - allocations_at_ready_ : 0;
+}
+
+void GatewayService::start() {
+  channel_.start([this](const socketcan::Received& r, ReceiveResult result) { on_receive(r, result); });
+  timer_.start([this](const runtime::Tick& tick) { on_period(tick); });
+}
+
+void GatewayService::on_receive(const socketcan::Received& r, ReceiveResult result) {
+  const double now = runtime::monotonic_s();
+  switch (result) {
+    case ReceiveResult::frame: gateway_.receive(r.frame, now); break;
+    case ReceiveResult::error_frame: {
+      const bool bus_off = r.error_class & socketcan::error_bus_off;
+      gateway_.health().bus_error(bus_off, r.error_class & socketcan::error_restarted, now);
+      unsigned long held = 0;
+      if (bus_off || bus_error_log_.allow(now, held))
+        log_.warn("CAN error frame on {}: class 0x{:03x}{} ({} error frames so far, {} not logged)",
+                  channel_.interface(), r.error_class, bus_off ? ", bus-off" : "",
+                  gateway_.health().counters().bus_errors, held);
+      break;
+    }
+    case ReceiveResult::network_down: interface_lost(now); break;
+    case ReceiveResult::error:
+    case ReceiveResult::none: break;
+  }
+}
+
+void GatewayService::interface_lost(double now_s) {
+  if (!channel_.up()) return;
+  channel_.mark_down();
+  gateway_.health().interface_down();
+  last_reopen_try_s_ = now_s;
+  log_.error("CAN interface {} is down; control continues, outputs are held back until it is up", channel_.interface());
+}
+
+void GatewayService::send(std::span<const proto::Frame> frames, double now_s) {
+  for (const auto& frame : frames) {
+    switch (channel_.send(frame)) {
+      case SendResult::sent: break;
+      case SendResult::queue_full: {
+        // Dropped, not queued: the next period's target replaces it.
+        gateway_.health().tx_dropped(now_s);
+        unsigned long held = 0;
+        if (tx_log_.allow(now_s, held))
+          log_.warn("transmit queue of {} full: frame 0x{:03x} dropped ({} dropped so far)", channel_.interface(),
+                    frame.id, gateway_.health().counters().tx_dropped);
+        break;
+      }
+      case SendResult::network_down: interface_lost(now_s); return;
+      case SendResult::error: {
+        unsigned long held = 0;
+        if (tx_log_.allow(now_s, held))
+          log_.warn("send on {} failed: {}", channel_.interface(), std::strerror(channel_.last_errno()));
+        break;
+      }
+    }
+  }
+}
+
+void GatewayService::on_period(const runtime::Tick& tick) {
+  const double now = tick.woke_s();
+  ++periods_;
+  if (tick.expirations > 1) gateway_.health().overrun(tick.expirations - 1, now);
+  if (!channel_.up() && now - last_reopen_try_s_ >= kReopenIntervalS) {
+    last_reopen_try_s_ = now;
+    if (channel_.try_reopen()) {
+      gateway_.health().interface_up(true);
+      log_.info("CAN interface {} is up again; socket reopened", channel_.interface());
+    }
+  }
+  channel_.drain();  // the newest inputs, also those the async read has not reached yet
+  const auto frames = gateway_.step(now);
+  if (channel_.up()) send(frames, now);
+  report(now);
+  if (!ready_) {
+    ready_ = true;
+    allocations_at_ready_ = runtime::heap_allocations.load();
+    last_watchdog_s_ = now;
+    log_.info("running on {}: mode {}, period {} ms, {} cars", channel_.interface(),
+              mode_name(config_.control.control.mode), std::lround(period_s_ * 1e3), config_.control.train.car_count);
+    notifier_.ready(status_text_.data());
+  }
+}
+
+void GatewayService::report(double now_s) {
+  const auto flags = gateway_.fault_flags();
+  const auto& counters = gateway_.health().counters();
+  const auto& status = gateway_.outputs().status;
+  std::array<char, 192> faults{};
+  describe_faults(flags, faults);
+
+  unsigned long held = 0;
+  if (flags != logged_flags_ && fault_log_.allow(now_s, held)) {
+    if (flags) log_.warn("faults: {} (mode {}{})", faults.data(), mode_name(status.mode), status.degraded ? ", degraded" : "");
+    else log_.info("faults cleared (mode {})", mode_name(status.mode));
+    logged_flags_ = flags;
+  }
+  const auto& rejected = gateway_.inputs().rejections();
+  if (rejected.total() != logged_rejections_ && rejection_log_.allow(now_s, held)) {
+    log_.warn("rejected input frames: {} (length {}, crc {}, out of range {}, counter {}, unexpected sender {})",
+              rejected.total(), rejected[gateway::Rejection::length], rejected[gateway::Rejection::crc],
+              rejected[gateway::Rejection::out_of_range], rejected[gateway::Rejection::counter],
+              rejected[gateway::Rejection::unexpected_sender]);
+    logged_rejections_ = rejected.total();
+  }
+
+  if (now_s - last_status_s_ >= 1.0 || !ready_) {
+    last_status_s_ = now_s;
+    std::snprintf(status_text_.data(), status_text_.size(),
+                  "mode=%s%s faults=%s rejected=%" PRIu64 " overruns=%" PRIu64 " bus_errors=%" PRIu64,
+                  mode_name(status.mode), status.degraded ? "(degraded)" : "", faults.data(), rejected.total(),
+                  counters.overruns, counters.bus_errors);
+    if (ready_) notifier_.status(status_text_.data());
+  }
+
+  // The watchdog is fed only while the loop keeps its period: at least 90 % of
+  // the periods since the last ping ran (overruns collapse missed periods into one).
+  const auto interval = notifier_.watchdog_interval();
+  if (interval.count() > 0 && ready_) {
+    const double elapsed = now_s - last_watchdog_s_;
+    if (elapsed >= 0.5 * static_cast<double>(interval.count()) * 1e-6) {
+      const double expected = elapsed / period_s_;
+      if (static_cast<double>(periods_ - periods_at_watchdog_) >= 0.9 * expected) notifier_.watchdog();
+      else log_.error("loop missed its period: watchdog not fed");
+      last_watchdog_s_ = now_s;
+      periods_at_watchdog_ = periods_;
+    }
+  }
+}
+
+void GatewayService::stop() {
+  timer_.stop();
+  notifier_.stopping();
+  if (channel_.up()) channel_.send(gateway_.offline_status());
+}
+
+}  // namespace brake::gatewayd

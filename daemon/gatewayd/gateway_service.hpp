@@ -1,0 +1,59 @@
+#pragma once
+// brake-gatewayd's shell around the pure gateway period: the CAN channel,
+// the periodic loop, fault reporting to the log and to systemd.
+#include <boost/asio/io_context.hpp>
+#include <cstdint>
+#include <span>
+
+#include <spdlog/logger.h>
+
+#include "brake/config/gateway_config.hpp"
+#include "brake/gateway/gateway.hpp"
+#include "brake/runtime/can_channel.hpp"
+#include "brake/runtime/logging.hpp"
+#include "brake/runtime/notify.hpp"
+#include "brake/runtime/periodic_timer.hpp"
+
+namespace brake::gatewayd {
+
+class GatewayService {
+ public:
+  // Opens the CAN interface: throws std::system_error naming it when it cannot.
+  GatewayService(boost::asio::io_context& io, const config::GatewayConfig& config, spdlog::logger& log);
+
+  void start();
+  // Sends the offline status frame and stops the loop.
+  void stop();
+  // Counters for the last log line.
+  std::uint64_t periods() const noexcept { return periods_; }
+  long loop_allocations() const noexcept;
+
+ private:
+  void on_receive(const socketcan::Received& received, socketcan::ReceiveResult result);
+  void on_period(const runtime::Tick& tick);
+  void send(std::span<const proto::Frame> frames, double now_s);
+  void interface_lost(double now_s);
+  void report(double now_s);
+
+  const config::GatewayConfig& config_;
+  spdlog::logger& log_;
+  gateway::Gateway gateway_;
+  runtime::CanChannel channel_;
+  runtime::PeriodicTimer timer_;
+  runtime::Notifier notifier_;
+  double period_s_;
+  std::uint64_t periods_ = 0;
+  bool ready_ = false;
+  long allocations_at_ready_ = 0;
+  double last_reopen_try_s_ = 0;
+  // Fault reporting.
+  std::uint16_t logged_flags_ = 0;
+  std::uint64_t logged_rejections_ = 0;
+  runtime::LogLimit fault_log_, rejection_log_, bus_error_log_, tx_log_;
+  double last_status_s_ = -1e300;
+  double last_watchdog_s_ = 0;
+  std::uint64_t periods_at_watchdog_ = 0;
+  std::array<char, 320> status_text_{};
+};
+
+}  // namespace brake::gatewayd

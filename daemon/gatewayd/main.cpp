@@ -1,0 +1,77 @@
+// brake-gatewayd: the brake gateway daemon.
+//   brake-gatewayd --config FILE [--interface IFACE] [--mode nominal|decel|pi] [--check-config]
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/signal_set.hpp>
+#include <csignal>
+#include <cstdio>
+#include <system_error>
+
+#include <CLI/CLI.hpp>
+
+#include "brake/config/gateway_config.hpp"
+#include "brake/runtime/logging.hpp"
+#include "brake/runtime/realtime.hpp"
+#include "gateway_service.hpp"
+
+namespace {
+
+constexpr const char* kDefaultConfig = "/etc/brake-gateway/brake-gateway.toml";
+
+brake::control::Mode parse_mode(const std::string& m) {
+  using brake::control::Mode;
+  return m == "nominal" ? Mode::nominal : m == "pi" ? Mode::pi : Mode::decel;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"brake-gatewayd: closed-loop deceleration control of metro train brakes on SocketCAN"};
+  std::string config_file = kDefaultConfig, interface, mode;
+  bool check_only = false, verbose = false;
+  app.add_option("--config", config_file, "Configuration file (TOML)")->capture_default_str();
+  app.add_option("--interface", interface, "CAN interface, overriding can.interface");
+  app.add_option("--mode", mode, "Control mode, overriding control.mode")
+      ->check(CLI::IsMember({"nominal", "decel", "pi"}));
+  app.add_flag("--check-config", check_only, "Validate the configuration and exit");
+  app.add_flag("-v,--verbose", verbose, "Debug logging");
+  CLI11_PARSE(app, argc, argv);
+
+  brake::config::GatewayConfig config;
+  try {
+    config = brake::config::load_gateway_config(config_file);
+  } catch (const brake::config::ConfigError& e) {
+    std::fprintf(stderr, "brake-gatewayd: %s\n", e.what());
+    return 2;
+  }
+  if (!interface.empty()) config.interface = interface;
+  if (!mode.empty()) config.control.control.mode = parse_mode(mode);
+  if (check_only) {
+    std::printf("%s: ok (%zu cars, interface %s, period %.0f ms)\n", config_file.c_str(),
+                config.control.train.car_count, config.interface.c_str(), config.control.control.period_s * 1e3);
+    return 0;
+  }
+
+  auto log = brake::runtime::make_logger("brake-gatewayd", verbose);
+  try {
+    boost::asio::io_context io(1);
+    brake::gatewayd::GatewayService service(io, config, *log);
+    for (const auto& warning : brake::runtime::apply_realtime(
+             {config.realtime.priority, config.realtime.cpu, config.realtime.lock_memory}))
+      log->warn("{}", warning);
+    boost::asio::signal_set signals(io, SIGTERM, SIGINT);
+    signals.async_wait([&](const boost::system::error_code& error, int signal) {
+      if (error) return;
+      log->info("signal {}: going offline", signal);
+      service.stop();
+      io.stop();
+    });
+    service.start();
+    io.run();
+    log->info("stopped after {} periods; heap allocations in the running loop: {}", service.periods(),
+              service.loop_allocations());
+  } catch (const std::system_error& e) {
+    log->error("{}", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,56 @@
+#pragma once
+// A CAN_RAW socket in the Asio loop that survives its interface: frames are
+// drained as they arrive; when the interface goes down (or disappears), the
+// socket is closed and reopened once the interface is up again, without the
+// process restarting. Sends never block: a full queue drops the frame.
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/posix/stream_descriptor.hpp>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "brake/socketcan/can_socket.hpp"
+
+namespace brake::runtime {
+
+class CanChannel {
+ public:
+  using FrameHandler = std::function<void(const socketcan::Received&, socketcan::ReceiveResult)>;
+
+  // Opens the socket; throws std::system_error naming the interface when it cannot.
+  CanChannel(boost::asio::io_context& io, std::string interface, std::vector<socketcan::Filter> filters,
+             std::uint32_t error_mask);
+  ~CanChannel();
+
+  // `on_frame` gets every frame and error frame (result frame or error_frame).
+  void start(FrameHandler on_frame);
+  // Reads everything queued now (also what the async read has not reached yet).
+  void drain() noexcept;
+  socketcan::SendResult send(const proto::Frame& frame) noexcept;
+
+  bool up() const noexcept { return socket_ != nullptr; }
+  // While down: tries to reopen; true when the channel is up again.
+  bool try_reopen() noexcept;
+  // Closes the socket after the interface was reported down.
+  void mark_down() noexcept;
+  const std::string& interface() const noexcept { return interface_; }
+  int last_errno() const noexcept { return last_errno_; }
+
+ private:
+  void open();
+  void wait();
+
+  boost::asio::io_context& io_;
+  std::string interface_;
+  std::vector<socketcan::Filter> filters_;
+  std::uint32_t error_mask_;
+  std::unique_ptr<socketcan::CanSocket> socket_;
+  std::optional<boost::asio::posix::stream_descriptor> descriptor_;
+  FrameHandler on_frame_;
+  int last_errno_ = 0;
+};
+
+}  // namespace brake::runtime

@@ -1,0 +1,38 @@
+#include "report.hpp"
+
+#include <cstdio>
+#include <fstream>
+
+namespace brake::plant {
+
+nlohmann::json metrics_json(const std::string& scenario, const std::string& mode, const Metrics& m) {
+  return {{"scenario", scenario},       {"mode", mode},
+          {"avg_decel_diff", m.avg_decel_diff}, {"max_inst_decel_diff", m.max_inst_decel_diff},
+          {"valve_actions", m.valve_actions},   {"stop_distance_m", m.stop_distance_m},
+          {"stop_time_s", m.stop_time_s},       {"slide_time_s", m.slide_time_s},
+          {"wsp_dumps", m.wsp_dumps},           {"stopped", m.stopped}};
+}
+
+std::string metrics_line(const std::string& scenario, const std::string& mode, const Metrics& m) {
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "%s %s: avg_decel_diff %+.4f m/s^2, max_inst_decel_diff %+.4f m/s^2, valve_actions %u, "
+                "stop %.1f m in %.1f s, slide %.1f s, wsp_dumps %u",
+                scenario.c_str(), mode.c_str(), m.avg_decel_diff, m.max_inst_decel_diff, m.valve_actions,
+                m.stop_distance_m, m.stop_time_s, m.slide_time_s, m.wsp_dumps);
+  return line;
+}
+
+void write_csv(const std::string& file, const std::vector<TracePoint>& trace) {
+  std::ofstream out(file);
+  out << "time_s,speed_mps,decel_mps2,target_decel_mps2,beta_hat,beta_hat_final\n";
+  for (const auto& p : trace)
+    out << p.time_s << "," << p.speed_mps << "," << p.decel_mps2 << "," << p.target_decel_mps2 << "," << p.beta_hat
+        << "," << p.beta_hat_final << "\n";
+}
+
+void write_plot(const std::string& file, const std::string& title, const std::vector<PlotSeries>& series) {
+  std::ofstream(file) << deceleration_svg(title, series);
+}
+
+}  // namespace brake::plant

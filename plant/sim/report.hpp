@@ -1,0 +1,19 @@
+#pragma once
+// What brake-sim and brake-plant print and write, in one form: the metrics as
+// JSON (keys scenario, mode, avg_decel_diff, ...), the trace as CSV, plots.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "brake/plant/lockstep.hpp"
+#include "svg_plot.hpp"
+
+namespace brake::plant {
+
+nlohmann::json metrics_json(const std::string& scenario, const std::string& mode, const Metrics& m);
+std::string metrics_line(const std::string& scenario, const std::string& mode, const Metrics& m);
+void write_csv(const std::string& file, const std::vector<TracePoint>& trace);
+void write_plot(const std::string& file, const std::string& title, const std::vector<PlotSeries>& series);
+
+}  // namespace brake::plant
