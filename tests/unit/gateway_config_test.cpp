@@ -1,0 +1,68 @@
+// brake-gatewayd's configuration: the shipped default is valid and equals the
+// built-in paper train; every error names the file, line and key.
+#include <gtest/gtest.h>
+
+#include "brake/config/gateway_config.hpp"
+
+namespace bcf = brake::config;
+
+namespace {
+
+std::string error_of(const std::string& text) {
+  try {
+    bcf::parse_gateway_config(text, "gw.toml");
+  } catch (const bcf::ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(GatewayConfig, ShippedDefaultIsValidAndIsThePaperTrain) {
+  const auto g = bcf::load_gateway_config(BRAKE_SOURCE_DIR "/systemd/brake-gateway.toml");
+  const auto paper = brake::control::paper_test_train();
+  EXPECT_EQ(g.interface, "can0");
+  EXPECT_EQ(g.realtime.priority, 80);
+  ASSERT_EQ(g.control.train.car_count, 2u);
+  EXPECT_TRUE(g.control.train.cars[0].motor);
+  EXPECT_FALSE(g.control.train.cars[1].motor);
+  EXPECT_DOUBLE_EQ(g.control.train.cars[1].tare_mass_kg, paper.train.cars[1].tare_mass_kg);
+  EXPECT_DOUBLE_EQ(g.control.control.period_s, 0.010);
+  EXPECT_DOUBLE_EQ(g.timeouts.feedback_s, 0.025);
+  EXPECT_DOUBLE_EQ(g.control.train.max_cylinder_pressure_pa, 600e3);
+  for (double kmh : {0.0, 3.0, 12.0, 50.0, 100.0, 140.0}) {
+    EXPECT_NEAR(g.control.train.full_service_decel(kmh / 3.6), paper.train.full_service_decel(kmh / 3.6), 1e-5) << kmh;
+    EXPECT_NEAR(g.control.train.ed_capability_per_motor_car(kmh / 3.6),
+                paper.train.ed_capability_per_motor_car(kmh / 3.6), 1e-6) << kmh;
+  }
+}
+
+TEST(GatewayConfig, AnEmptyFileIsThePaperTrain) {
+  const auto g = bcf::parse_gateway_config("", "gw.toml");
+  EXPECT_EQ(g.control.train.car_count, 2u);
+  EXPECT_EQ(g.control.control.mode, brake::control::Mode::decel);
+}
+
+TEST(GatewayConfig, ErrorsNameFileLineAndKey) {
+  EXPECT_EQ(error_of("[can]\ninterface = 5\n"), "gw.toml:2: can.interface: expected a string");
+  EXPECT_EQ(error_of("[control]\n\nmode = \"fast\"\n"), "gw.toml:3: control.mode: expected nominal, decel or pi");
+  EXPECT_EQ(error_of("[brake]\nefficency = 0.9\n"), "gw.toml:2: brake.efficency: unknown key");
+  EXPECT_EQ(error_of("[realtime]\npriority = 120\n"), "gw.toml:2: realtime.priority: must be between 0 and 99");
+  EXPECT_EQ(error_of("[timeouts]\nfeedback_ms = 5\n"), "gw.toml:2: timeouts.feedback_ms: shorter than one control period");
+  // validate()'s engineering limits point at the key's line too, per car.
+  EXPECT_EQ(error_of("[[train.cars]]\nmotor = true\n[[train.cars]]\nmotor = false\ntare_mass_kg = 500\n"),
+            "gw.toml:5: train.cars[1].tare_mass_kg: between 1 t and 200 t");
+  EXPECT_EQ(error_of("[[train.cars]]\ntare_mass_kg = 30000\n"), "gw.toml:1: train.cars: car 1 needs motor = true|false");
+  EXPECT_EQ(error_of("[[train.cars]]\nmotor = true\nwheels = 4\n"), "gw.toml:3: train.cars[0].wheels: unknown key");
+  EXPECT_EQ(error_of("[load]\nair_spring_aw0_kpa = 600\n"),
+            "gw.toml: load.air_spring_aw3_kpa: above air_spring_aw0_kpa, both positive");
+  EXPECT_EQ(error_of("[curves]\nfull_service = [[0, 1.0], [0, 1.1]]\n"),
+            "gw.toml:2: curves.full_service: x values must increase");
+  EXPECT_EQ(error_of("[control\n"), error_of("[control\n"));
+  EXPECT_EQ(error_of("[control\n").rfind("gw.toml:1: ", 0), 0u);
+}
+
+TEST(GatewayConfig, MissingFileIsAnError) {
+  EXPECT_THROW(bcf::load_gateway_config("/nonexistent/brake-gateway.toml"), bcf::ConfigError);
+}

@@ -1,0 +1,246 @@
+// The gateway period: what reaches the controller, what is rejected and
+// counted, when inputs go stale, and what goes out on the bus.
+#include <gtest/gtest.h>
+
+#include <array>
+
+#include "brake/gateway/gateway.hpp"
+#include "brake/plant/train_bus.hpp"
+#include "brake/proto/codec.hpp"
+#include "brake/runtime/alloc_counter.hpp"
+
+namespace bc = brake::control;
+namespace bg = brake::gateway;
+namespace bp = brake::proto;
+namespace bpl = brake::plant;
+
+namespace {
+
+constexpr double kPeriod = 0.010;
+
+// The train's frames for one period, as the plant sends them.
+struct Train {
+  bc::Config config = bc::paper_test_train();
+  bpl::Scenario scenario;
+  bpl::TrainModel model{config.train, scenario};
+  bpl::TrainBus bus{config.train, scenario};
+
+  void send_to(bg::Gateway& gateway, double now, bool braking = true) {
+    for (const auto& f : bus.frames(model, braking)) gateway.receive(f, now);
+  }
+};
+
+bp::Decoded decode(const bp::Frame& f) {
+  bp::Decoded d;
+  EXPECT_EQ(bp::unpack(f, d), bp::FrameError::none);
+  return d;
+}
+
+const bp::Frame* find(std::span<const bp::Frame> frames, std::uint32_t id) {
+  for (const auto& f : frames)
+    if (f.id == id) return &f;
+  return nullptr;
+}
+
+std::uint16_t health_flags(std::span<const bp::Frame> frames) {
+  return static_cast<std::uint16_t>(decode(*find(frames, 0x501)).values[bp::gateway_health::fault_flags]);
+}
+
+bp::Frame bogie_frame(std::uint8_t counter, double speed = 30.0) {
+  std::array<double, bp::bogie_feedback::count> v{speed, speed, 200e3, 500e3, 0, 0, 0};
+  bp::Frame f;
+  EXPECT_TRUE(bp::pack(bp::spec(bp::MessageKind::bogie_feedback), 0, counter, v, f).ok);
+  return f;
+}
+
+}  // namespace
+
+TEST(Gateway, SendsOneTargetPerCarThenStatusAndHealth) {
+  Train train;
+  bg::Gateway gateway(train.config, {});
+  train.send_to(gateway, 0);
+  const auto frames = gateway.step(0);
+  ASSERT_EQ(frames.size(), 4u);
+  EXPECT_EQ(frames[0].id, 0x400u);
+  EXPECT_EQ(frames[1].id, 0x401u);
+  EXPECT_EQ(frames[2].id, 0x500u);
+  EXPECT_EQ(frames[3].id, 0x501u);
+  EXPECT_EQ(health_flags(frames), 0);
+  // The target pressure rises at its rate limit: 1.5 MPa/s is 15 kPa per period.
+  EXPECT_DOUBLE_EQ(decode(frames[0]).values[bp::car_target::bogie1_target_pressure], 15e3);
+  // Full service at 140 km/h, AW3, preset friction, after 2 s: every bogie brakes, below p_max.
+  std::span<const bp::Frame> later;
+  for (int k = 1; k <= 200; ++k) {
+    train.send_to(gateway, k * kPeriod);
+    later = gateway.step(k * kPeriod);
+  }
+  for (std::size_t car = 0; car < 2; ++car)
+    for (auto signal : {bp::car_target::bogie1_target_pressure, bp::car_target::bogie2_target_pressure}) {
+      const double p = decode(later[car]).values[signal];
+      EXPECT_GT(p, 150e3) << car;
+      EXPECT_LE(p, 600e3) << car;
+    }
+}
+
+TEST(Gateway, CountersAdvanceOnEveryFrameItSends) {
+  Train train;
+  bg::Gateway gateway(train.config, {});
+  for (int k = 0; k < 20; ++k) {
+    train.send_to(gateway, k * kPeriod);
+    for (const auto& f : gateway.step(k * kPeriod)) EXPECT_EQ(decode(f).counter, k % 16) << f.id;
+  }
+}
+
+TEST(InputImage, RejectsBadLengthCrcRangeCounterAndForeignSendersAndCountsEach) {
+  const auto config = bc::paper_test_train();
+  bg::InputImage image(config.train, {});
+  EXPECT_TRUE(image.receive(bogie_frame(0), 0));
+
+  auto short_frame = bogie_frame(1);
+  short_frame.len = 7;
+  EXPECT_FALSE(image.receive(short_frame, 0));
+  auto bad_crc = bogie_frame(1);
+  bad_crc.data[0] ^= 0x01;
+  EXPECT_FALSE(image.receive(bad_crc, 0));
+  auto out_of_range = bogie_frame(1);
+  bp::set_bits(out_of_range.data, 12, 15, 0x7FFF);  // 65.5 m/s: above the signal's 60 m/s
+  out_of_range.data[0] = bp::e2e_crc(out_of_range.id, out_of_range.data);
+  EXPECT_FALSE(image.receive(out_of_range, 0));
+  EXPECT_FALSE(image.receive(bogie_frame(0), 0));  // repeated counter: stuck or replayed
+  // Bogie 5 does not exist in a 2-car train (bogies 0..3).
+  std::array<double, bp::bogie_feedback::count> v{1, 1, 0, 300e3, 0, 0, 0};
+  bp::Frame foreign;
+  ASSERT_TRUE(bp::pack(bp::spec(bp::MessageKind::bogie_feedback), 5, 0, v, foreign).ok);
+  EXPECT_FALSE(image.receive(foreign, 0));
+
+  const auto& r = image.rejections();
+  EXPECT_EQ(r[bg::Rejection::length], 1u);
+  EXPECT_EQ(r[bg::Rejection::crc], 1u);
+  EXPECT_EQ(r[bg::Rejection::out_of_range], 1u);
+  EXPECT_EQ(r[bg::Rejection::counter], 1u);
+  EXPECT_EQ(r[bg::Rejection::unexpected_sender], 1u);
+  EXPECT_EQ(r.total(), 5u);
+  // None of them reached the controller's inputs.
+  EXPECT_DOUBLE_EQ(image.snapshot(0).bogies[0].axle_speed_mps[0], 30.0);
+}
+
+TEST(InputImage, FeedbackGoesStaleAfterItsTimeoutAndASilentSenderMayRestartItsCounter) {
+  const auto config = bc::paper_test_train();
+  const bg::Timeouts timeouts{.command_s = 0.1, .feedback_s = 0.025, .ed_s = 0.025};
+  bg::InputImage image(config.train, timeouts);
+  ASSERT_TRUE(image.receive(bogie_frame(7), 1.000));
+  EXPECT_TRUE(image.snapshot(1.020).bogies[0].speed_valid);
+  EXPECT_TRUE(image.snapshot(1.025).bogies[0].pressure_valid);
+  EXPECT_FALSE(image.snapshot(1.026).bogies[0].speed_valid);
+  EXPECT_FALSE(image.snapshot(1.026).bogies[1].speed_valid);  // never heard of
+  EXPECT_FALSE(image.snapshot(1.026).command.valid);
+  // After its timeout a sender may come back with any counter (it restarted).
+  EXPECT_TRUE(image.receive(bogie_frame(2), 1.100));
+  // Within the timeout a jump is a skip and is rejected.
+  EXPECT_FALSE(image.receive(bogie_frame(9), 1.110));
+}
+
+TEST(Gateway, LostFeedbackIsReportedWithinThreePeriodsAndLostCommandBrakes) {
+  Train train;
+  bg::Gateway gateway(train.config, {});
+  double now = 0;
+  for (int k = 0; k < 100; ++k, now += kPeriod) {
+    train.send_to(gateway, now);
+    gateway.step(now);
+  }
+  // The train falls silent after the frames of the last period (consumed at now - kPeriod).
+  int periods_to_stale = 0;
+  std::span<const bp::Frame> frames;
+  for (int k = 1; k <= 3 && !(health_flags(frames = gateway.step(now)) & bp::fault_speed_stale); ++k, now += kPeriod)
+    periods_to_stale = k + 1;
+  EXPECT_TRUE(health_flags(frames) & bp::fault_speed_stale);
+  EXPECT_LE(periods_to_stale, 3);
+  EXPECT_EQ(decode(*find(frames, 0x500)).values[bp::gateway_status::degraded], 1);
+  // Then the command times out: loss of command means brake (full service from the fallback).
+  for (int k = 0; k < 15; ++k, now += kPeriod) frames = gateway.step(now);
+  EXPECT_TRUE(health_flags(frames) & bp::fault_command_stale);
+  EXPECT_EQ(decode(*find(frames, 0x500)).values[bp::gateway_status::brake_active], 1);
+  EXPECT_GT(decode(*find(frames, 0x400)).values[bp::car_target::bogie1_target_pressure], 100e3);
+}
+
+TEST(Gateway, RejectedFramesShowInHealthAndChangeNoOutput) {
+  Train train;
+  bg::Gateway reference(train.config, {});
+  bg::Gateway attacked(train.config, {});
+  Train train2;
+  double now = 0;
+  for (int k = 0; k < 50; ++k, now += kPeriod) {
+    train.send_to(reference, now);
+    train2.send_to(attacked, now);
+    // A release command with a broken CRC, and a truncated one: neither may release the brakes.
+    std::array<double, bp::brake_command::count> release{0, 0, 0, 0};
+    bp::Frame f;
+    bp::pack(bp::spec(bp::MessageKind::brake_command), 0, static_cast<std::uint8_t>(k + 1), release, f);
+    f.data[0] ^= 0x80;
+    attacked.receive(f, now);
+    f.len = 3;
+    attacked.receive(f, now);
+    const auto a = reference.step(now);
+    const auto b = attacked.step(now);
+    for (std::size_t i = 0; i < 2; ++i) EXPECT_EQ(a[i], b[i]) << "CarTarget of car " << i << " at period " << k;
+    EXPECT_TRUE(health_flags(b) & bp::fault_frame_rejected);
+  }
+  EXPECT_EQ(attacked.health().counters().rejected_frames, 100u);
+  EXPECT_EQ(decode(*find(attacked.step(now), 0x501)).values[bp::gateway_health::rejected_frames], 100);
+}
+
+TEST(Gateway, OfflineStatusSaysOffline) {
+  Train train;
+  bg::Gateway gateway(train.config, {});
+  const auto f = gateway.offline_status();
+  EXPECT_EQ(f.id, 0x500u);
+  EXPECT_EQ(decode(f).values[bp::gateway_status::mode], static_cast<double>(bp::GatewayMode::offline));
+}
+
+TEST(Health, EventsLatchForOneSecondAndBusOffHoldsUntilRestart) {
+  bg::Health h;
+  const bc::Faults none;
+  h.overrun(2, 10.0);
+  h.bus_error(true, false, 10.0);
+  EXPECT_TRUE(h.fault_flags(none, 10.5) & bp::fault_overrun);
+  EXPECT_FALSE(h.fault_flags(none, 11.0) & bp::fault_overrun);
+  EXPECT_TRUE(h.fault_flags(none, 20.0) & bp::fault_bus_off);
+  h.bus_error(false, true, 20.0);
+  EXPECT_FALSE(h.fault_flags(none, 20.0) & bp::fault_bus_off);
+  EXPECT_EQ(h.counters().overruns, 2u);
+  EXPECT_EQ(h.counters().bus_offs, 1u);
+  h.interface_down();
+  EXPECT_TRUE(h.fault_flags(none, 30.0) & bp::fault_interface_down);
+  h.interface_up(true);
+  EXPECT_EQ(h.fault_flags(none, 30.0) & bp::fault_interface_down, 0);
+  EXPECT_EQ(h.counters().restarts, 1u);
+}
+
+TEST(Gateway, APeriodAllocatesNothing) {
+  Train train;
+  bg::Gateway gateway(train.config, {});
+  train.send_to(gateway, 0);
+  gateway.step(0);
+  const long before = brake::runtime::heap_allocations.load();
+  double now = 0;
+  for (int k = 0; k < 10000; ++k, now += kPeriod) {
+    for (int s = 0; s < 10; ++s) train.model.step(train.bus.targets(now));
+    train.send_to(gateway, now);
+    for (const auto& f : gateway.step(now)) train.bus.receive(f, now);
+  }
+  EXPECT_EQ(brake::runtime::heap_allocations.load() - before, 0);
+}
+
+TEST(TrainBus, BogieUnitsGoToBackupWhenTargetsAreOlderThan25ms) {
+  Train train;
+  bg::Gateway gateway(train.config, {});
+  train.send_to(gateway, 0);
+  for (const auto& f : gateway.step(0)) train.bus.receive(f, 0);
+  EXPECT_TRUE(train.bus.targets(0.025).fresh);
+  EXPECT_FALSE(train.bus.targets(0.026).fresh);
+  train.model.step(train.bus.targets(0.026));
+  EXPECT_TRUE(train.model.bogie_readings()[0].backup_active);
+  // The feedback frame says so.
+  const auto frames = train.bus.frames(train.model, true);
+  EXPECT_EQ(decode(frames[1]).values[bp::bogie_feedback::backup_active], 1);
+}
