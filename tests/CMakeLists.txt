@@ -22,3 +22,14 @@ set_tests_properties(vm_harness PROPERTIES LABELS vcan RESOURCE_LOCK vm TIMEOUT 
 add_executable(socketcan_vcan_tests vcan/socketcan_test.cpp)
 target_link_libraries(socketcan_vcan_tests PRIVATE brake_socketcan brake_warnings GTest::gtest_main)
 add_vcan_test(NAME socketcan_vcan COMMAND $<TARGET_FILE:socketcan_vcan_tests>)
+
+# The product on vcan: brake-gatewayd + brake-plant closing the loop, faults, sd_notify.
+add_executable(system_vcan_tests vcan/system_test.cpp)
+target_link_libraries(system_vcan_tests PRIVATE brake_socketcan brake_proto brake_warnings
+                      nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(system_vcan_tests PRIVATE
+  BRAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  BRAKE_GATEWAYD="$<TARGET_FILE:brake-gatewayd>" BRAKE_PLANT="$<TARGET_FILE:brake-plant>"
+  BRAKE_SIM="$<TARGET_FILE:brake-sim>" BRAKECTL="$<TARGET_FILE:brakectl>")
+add_dependencies(system_vcan_tests brake-gatewayd brake-plant brake-sim brakectl)
+add_vcan_test(NAME system_vcan COMMAND $<TARGET_FILE:system_vcan_tests> TIMEOUT 600)

@@ -1,0 +1,397 @@
+// brake-gatewayd and brake-plant closing the loop on vcan (run through
+// tests/vm/run-in-vm): agreement with brake-sim, a clean candump, and the
+// faults of DESIGN.md "Safety behaviour" against the running processes.
+#include <gtest/gtest.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <thread>
+
+#include "brake/proto/candump.hpp"
+#include "brake/proto/codec.hpp"
+#include "brake/socketcan/can_socket.hpp"
+#include "process.hpp"
+
+namespace bp = brake::proto;
+namespace bs = brake::socketcan;
+using brake::test::Process;
+using namespace std::chrono_literals;
+
+namespace {
+
+constexpr const char* kIface = "vcan0";
+const std::string kConfig = BRAKE_SOURCE_DIR "/systemd/brake-gateway.toml";
+
+std::string tmp(const std::string& name) { return "/tmp/system-test-" + name; }
+
+void run(const std::string& command) { ASSERT_EQ(std::system(command.c_str()), 0) << command; }
+
+Process gatewayd(const std::string& mode, const std::string& name, std::vector<std::string> env = {}) {
+  return Process({BRAKE_GATEWAYD, "--config", kConfig, "--interface", kIface, "--mode", mode}, tmp(name),
+                 std::move(env));
+}
+
+Process plant(const std::string& scenario, const std::string& name) {
+  return Process({BRAKE_PLANT, "--interface", kIface, "--scenario", scenario, "--scenario-dir",
+                  BRAKE_SOURCE_DIR "/plant/scenarios", "--json"},
+                 tmp(name));
+}
+
+// friction-0.5 from 60 km/h: the fault tests need a brake application, not the whole stop from 140.
+std::string short_scenario() {
+  const auto file = tmp("friction-0.5-60kmh.toml");
+  std::ofstream(file) << "name = \"friction-0.5-60kmh\"\n[train]\nload = \"AW3\"\ninitial_speed_kmh = 60\n"
+                         "[friction]\nconstant = 0.5\n[command]\nmode = \"service\"\nlevel = 100\n";
+  return file;
+}
+
+struct Seen {
+  double time_s;
+  bp::Frame frame;
+};
+
+// Every frame on the bus, with its kernel receive time.
+class BusRecorder {
+ public:
+  BusRecorder() : socket_(kIface, {}, 0), thread_([this] { loop(); }) {}
+  ~BusRecorder() {
+    stop_ = true;
+    thread_.join();
+  }
+  std::vector<Seen> frames() const {
+    std::lock_guard lock(mutex_);
+    return frames_;
+  }
+  std::size_t size() const {
+    std::lock_guard lock(mutex_);
+    return frames_.size();
+  }
+
+ private:
+  void loop() {
+    while (!stop_) {
+      pollfd p{socket_.native_handle(), POLLIN, 0};
+      if (poll(&p, 1, 50) <= 0) continue;
+      bs::Received r;
+      while (socket_.receive(r) == bs::ReceiveResult::frame) {
+        std::lock_guard lock(mutex_);
+        frames_.push_back({static_cast<double>(r.timestamp.tv_sec) + 1e-9 * static_cast<double>(r.timestamp.tv_nsec),
+                           r.frame});
+      }
+    }
+  }
+  bs::CanSocket socket_;
+  mutable std::mutex mutex_;
+  std::vector<Seen> frames_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+std::optional<bp::Decoded> decode(const bp::Frame& f) {
+  bp::Decoded d;
+  if (bp::unpack(f, d) != bp::FrameError::none) return std::nullopt;
+  return d;
+}
+
+bool from_train(const bp::Frame& f) {
+  const auto a = bp::find_address(f.id, f.extended);
+  return a && a->message->sender != bp::Sender::gateway;
+}
+
+// Waits until `predicate(frames)` holds or `timeout` passes.
+template <class Predicate>
+bool wait_for(const BusRecorder& bus, Predicate predicate, std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    if (predicate(bus.frames())) return true;
+    std::this_thread::sleep_for(20ms);
+  }
+  return false;
+}
+
+nlohmann::json last_json_line(const std::string& text) {
+  const auto end = text.find_last_not_of('\n');
+  const auto start = text.rfind('\n', end);
+  return nlohmann::json::parse(text.substr(start == std::string::npos ? 0 : start + 1, end + 1));
+}
+
+class System : public ::testing::Test {
+ protected:
+  void SetUp() override { run(std::string("ip link set ") + kIface + " up"); }
+};
+
+}  // namespace
+
+// ---- closed loop ------------------------------------------------------------------
+
+class ClosedLoop : public System, public ::testing::WithParamInterface<const char*> {};
+
+TEST_P(ClosedLoop, Friction05AgreesWithBrakeSimAndTheWholeCandumpDecodesWithoutE2eErrors) {
+  const std::string mode = GetParam();
+  Process dump({"candump", "-L", kIface}, tmp("candump-" + mode));
+  std::this_thread::sleep_for(200ms);
+  auto gw = gatewayd(mode, "gatewayd-" + mode);
+  std::this_thread::sleep_for(500ms);
+  auto train = plant("friction-0.5", "plant-" + mode);
+  ASSERT_EQ(train.wait(), 0) << train.err();
+  gw.signal(SIGTERM);
+  EXPECT_EQ(gw.wait(5s), 0) << gw.err();
+  std::this_thread::sleep_for(200ms);
+  dump.signal(SIGTERM);
+  dump.wait(5s);
+
+  Process sim({BRAKE_SIM, "--scenario", "friction-0.5", "--scenario-dir", BRAKE_SOURCE_DIR "/plant/scenarios",
+               "--mode", mode, "--json"},
+              tmp("sim-" + mode));
+  ASSERT_EQ(sim.wait(), 0) << sim.err();
+  const auto can = last_json_line(train.out());
+  const auto lockstep = last_json_line(sim.out());
+  std::cout << "CAN:      " << can.dump() << "\nlockstep: " << lockstep.dump() << "\n";
+  for (const char* key : {"scenario", "mode", "avg_decel_diff", "max_inst_decel_diff", "valve_actions",
+                          "stop_distance_m", "stop_time_s", "slide_time_s", "wsp_dumps"})
+    EXPECT_TRUE(can.contains(key)) << key;
+  EXPECT_EQ(can["mode"], mode) << "brake-plant reports the mode the gateway's status frames announced";
+  EXPECT_TRUE(can["stopped"].get<bool>());
+  // The largest deviation is compared in magnitude: its sign flips with which
+  // 0.05 dead-zone step beta happens to take, which bus timing can change.
+  EXPECT_NEAR(std::abs(can["max_inst_decel_diff"].get<double>()),
+              std::abs(lockstep["max_inst_decel_diff"].get<double>()), 0.03);
+  EXPECT_NEAR(can["stop_distance_m"].get<double>(), lockstep["stop_distance_m"].get<double>(),
+              0.02 * lockstep["stop_distance_m"].get<double>());
+  EXPECT_NEAR(can["avg_decel_diff"].get<double>(), lockstep["avg_decel_diff"].get<double>(), 0.03);
+
+  Process decode({BRAKECTL, "decode", "--strict", tmp("candump-" + mode + ".out")}, tmp("decode-" + mode));
+  EXPECT_EQ(decode.wait(), 0) << decode.err();
+  std::cout << decode.err();
+  EXPECT_NE(decode.err().find("e2e_errors=0 malformed=0"), std::string::npos) << decode.err();
+  EXPECT_EQ(decode.err().find("frames=0 "), std::string::npos);
+  // The gateway's last word is its offline status.
+  const auto out = decode.out();
+  const auto last_status = out.rfind("GatewayStatus");
+  ASSERT_NE(last_status, std::string::npos);
+  EXPECT_NE(out.find("mode=offline", last_status), std::string::npos) << out.substr(last_status, 200);
+}
+
+INSTANTIATE_TEST_SUITE_P(Modes, ClosedLoop, ::testing::Values("nominal", "decel"));
+
+// ---- faults -------------------------------------------------------------------------
+
+TEST_F(System, PlantLostDaemonReportsStaleInputsWithinThreePeriodsAndKeepsBraking) {
+  BusRecorder bus;
+  auto gw = gatewayd("decel", "gatewayd-plant-lost");
+  std::this_thread::sleep_for(300ms);
+  auto train = plant(short_scenario(), "plant-lost");
+  std::this_thread::sleep_for(6s);
+  train.signal(SIGKILL);
+  train.wait(2s);
+  std::this_thread::sleep_for(500ms);
+  const auto frames = bus.frames();
+
+  double last_input = 0;
+  for (const auto& s : frames)
+    if (from_train(s.frame)) last_input = s.time_s;
+  ASSERT_GT(last_input, 0);
+  // Health frames after the last input: the first comes from the period that
+  // still used it; stale must show by the third period after that one.
+  int health_after = 0, stale_at = 0;
+  for (const auto& s : frames) {
+    if (s.time_s <= last_input || s.frame.id != 0x501 || stale_at) continue;
+    ++health_after;
+    const auto d = decode(s.frame);
+    ASSERT_TRUE(d);
+    const auto flags = static_cast<unsigned>(d->values[bp::gateway_health::fault_flags]);
+    if ((flags & bp::fault_speed_stale) && (flags & bp::fault_pressure_stale)) stale_at = health_after;
+  }
+  ASSERT_GT(stale_at, 0) << "stale inputs never reported";
+  EXPECT_LE(stale_at - 1, 3) << "periods from the last used input to the stale report";
+  // Safe outputs: nominal mode, degraded; pressures within limits; braking goes on (loss of command means brake).
+  bool checked = false;
+  for (auto it = frames.rbegin(); it != frames.rend() && !checked; ++it) {
+    if (it->frame.id == 0x500) {
+      const auto d = decode(it->frame);
+      ASSERT_TRUE(d);
+      EXPECT_EQ(d->values[bp::gateway_status::mode], static_cast<double>(bp::GatewayMode::nominal));
+      EXPECT_EQ(d->values[bp::gateway_status::degraded], 1);
+      EXPECT_EQ(d->values[bp::gateway_status::brake_active], 1);
+      checked = true;
+    }
+  }
+  EXPECT_TRUE(checked);
+  for (auto it = frames.rbegin(); it != frames.rend(); ++it) {
+    if (it->frame.id != 0x400) continue;
+    const auto d = decode(it->frame);
+    ASSERT_TRUE(d);
+    EXPECT_GT(d->values[bp::car_target::bogie1_target_pressure], 100e3);
+    EXPECT_LE(d->values[bp::car_target::bogie1_target_pressure], 600e3);
+    break;
+  }
+  gw.signal(SIGTERM);
+  EXPECT_EQ(gw.wait(5s), 0);
+}
+
+TEST_F(System, DaemonLostBogieUnitsGoToBackupWithinThreePeriodsAndStopTheTrain) {
+  BusRecorder bus;
+  auto gw = gatewayd("decel", "gatewayd-lost");
+  std::this_thread::sleep_for(300ms);
+  auto train = plant(short_scenario(), "plant-backup");
+  std::this_thread::sleep_for(6s);
+  gw.signal(SIGKILL);
+  gw.wait(2s);
+  ASSERT_EQ(train.wait(), 0) << train.err();
+  EXPECT_TRUE(last_json_line(train.out())["stopped"].get<bool>());
+  EXPECT_NE(train.err().find("local backup"), std::string::npos) << train.err();
+
+  const auto frames = bus.frames();
+  double last_target = 0;
+  for (const auto& s : frames)
+    if (s.frame.id == 0x400) last_target = s.time_s;
+  ASSERT_GT(last_target, 0);
+  int feedback_after = 0, backup_at = 0;
+  for (const auto& s : frames) {
+    if (s.time_s <= last_target || s.frame.id != 0x200 || backup_at) continue;
+    ++feedback_after;
+    const auto d = decode(s.frame);
+    ASSERT_TRUE(d);
+    if (d->values[bp::bogie_feedback::backup_active] == 1) backup_at = feedback_after;
+  }
+  ASSERT_GT(backup_at, 0) << "the bogie unit never reported backup";
+  EXPECT_LE(backup_at, 3) << "bogie feedback periods from the last target to backup";
+}
+
+TEST_F(System, MalformedAndBadCrcFramesAreCountedAndChangeNoOutput) {
+  BusRecorder bus;
+  auto gw = gatewayd("decel", "gatewayd-bad-frames");
+  // No train: after the command timeout the gateway holds full-service targets; let them settle.
+  std::this_thread::sleep_for(1500ms);
+  const auto before = bus.frames();
+
+  // A release command three ways wrong: bad CRC, short, out of range (brake_mode 7, CRC right).
+  std::array<double, bp::brake_command::count> release{0, 0, 0, 0};
+  bp::Frame good;
+  ASSERT_TRUE(bp::pack(bp::spec(bp::MessageKind::brake_command), 0, 3, release, good).ok);
+  auto bad_crc = good;
+  bad_crc.data[0] ^= 0x5A;
+  auto short_frame = good;
+  short_frame.len = 4;
+  auto out_of_range = good;
+  bp::set_bits(out_of_range.data, 12, 3, 7);
+  out_of_range.data[0] = bp::e2e_crc(out_of_range.id, out_of_range.data);
+  constexpr int kRounds = 5;
+  for (int i = 0; i < kRounds; ++i)
+    for (const auto& f : {bad_crc, short_frame, out_of_range}) {
+      run("cansend " + std::string(kIface) + " " + bp::format_cansend(f));
+      std::this_thread::sleep_for(20ms);
+    }
+  std::this_thread::sleep_for(300ms);
+  const auto after = bus.frames();
+
+  auto last_of = [](const std::vector<Seen>& frames, std::uint32_t id) {
+    for (auto it = frames.rbegin(); it != frames.rend(); ++it)
+      if (it->frame.id == id) return decode(it->frame);
+    return std::optional<bp::Decoded>{};
+  };
+  const auto health_before = last_of(before, 0x501), health_after = last_of(after, 0x501);
+  ASSERT_TRUE(health_before && health_after);
+  EXPECT_EQ(health_after->values[bp::gateway_health::rejected_frames] -
+                health_before->values[bp::gateway_health::rejected_frames],
+            3 * kRounds);
+  EXPECT_TRUE(static_cast<unsigned>(health_after->values[bp::gateway_health::fault_flags]) & bp::fault_frame_rejected);
+  // Every target the gateway sent while the frames came in is the one it sent before.
+  const auto target_before = last_of(before, 0x400);
+  ASSERT_TRUE(target_before);
+  for (std::size_t i = before.size(); i < after.size(); ++i) {
+    if (after[i].frame.id != 0x400) continue;
+    const auto d = decode(after[i].frame);
+    ASSERT_TRUE(d);
+    for (std::size_t s = 0; s < bp::car_target::count; ++s) EXPECT_EQ(d->values[s], target_before->values[s]);
+  }
+  gw.signal(SIGTERM);
+  EXPECT_EQ(gw.wait(5s), 0);
+  EXPECT_NE(gw.err().find("rejected input frames"), std::string::npos) << gw.err();
+}
+
+TEST_F(System, InterfaceDownAndUpTheLoopRecoversWithoutARestart) {
+  BusRecorder bus;
+  auto gw = gatewayd("decel", "gatewayd-ifdown");
+  std::this_thread::sleep_for(300ms);
+  auto train = plant(short_scenario(), "plant-ifdown");
+  std::this_thread::sleep_for(4s);
+  run(std::string("ip link set ") + kIface + " down");
+  std::this_thread::sleep_for(1s);
+  run(std::string("ip link set ") + kIface + " up");
+  const auto up_at = bus.size();
+  // Control resumes: targets and a health frame counting one socket reopening.
+  EXPECT_TRUE(wait_for(bus, [&](const std::vector<Seen>& frames) {
+    for (std::size_t i = up_at; i < frames.size(); ++i) {
+      if (frames[i].frame.id != 0x501) continue;
+      const auto d = decode(frames[i].frame);
+      if (d && d->values[bp::gateway_health::restarts] == 1 &&
+          !(static_cast<unsigned>(d->values[bp::gateway_health::fault_flags]) & bp::fault_interface_down))
+        return true;
+    }
+    return false;
+  }, 3s));
+  ASSERT_EQ(train.wait(), 0) << train.err();
+  EXPECT_TRUE(last_json_line(train.out())["stopped"].get<bool>());
+  // The very same process went on.
+  EXPECT_EQ(kill(gw.pid(), 0), 0);
+  gw.signal(SIGTERM);
+  EXPECT_EQ(gw.wait(5s), 0);
+  const auto log = gw.err();
+  EXPECT_NE(log.find("is down"), std::string::npos) << log;
+  EXPECT_NE(log.find("up again"), std::string::npos) << log;
+}
+
+// ---- systemd notification ---------------------------------------------------------
+
+TEST_F(System, ReadyStatusAndWatchdogArriveOnTheNotifySocketAndStoppingOnSigterm) {
+  const auto path = tmp("notify.sock");
+  ::unlink(path.c_str());
+  const int fd = socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  ASSERT_GE(fd, 0);
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  path.copy(addr.sun_path, sizeof addr.sun_path - 1);
+  ASSERT_EQ(bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+
+  auto gw = gatewayd("decel", "gatewayd-notify", {"NOTIFY_SOCKET=" + path, "WATCHDOG_USEC=200000"});
+  std::vector<std::string> messages;
+  auto collect = [&](std::chrono::milliseconds during) {
+    const auto end = std::chrono::steady_clock::now() + during;
+    while (std::chrono::steady_clock::now() < end) {
+      pollfd p{fd, POLLIN, 0};
+      if (poll(&p, 1, 50) <= 0) continue;
+      char buf[1024];
+      const auto n = recv(fd, buf, sizeof buf, 0);
+      if (n > 0) messages.emplace_back(buf, static_cast<std::size_t>(n));
+    }
+  };
+  collect(2s);
+  auto count = [&](const std::string& what) {
+    int n = 0;
+    for (const auto& m : messages) n += m.find(what) != std::string::npos;
+    return n;
+  };
+  EXPECT_EQ(count("READY=1"), 1);
+  EXPECT_GE(count("STATUS=mode="), 1);
+  EXPECT_GE(count("WATCHDOG=1"), 5) << "WatchdogSec 0.2 s is pinged every 0.1 s";
+  // A frozen loop feeds no watchdog.
+  gw.signal(SIGSTOP);
+  const auto pings_before = count("WATCHDOG=1");
+  collect(500ms);
+  EXPECT_EQ(count("WATCHDOG=1"), pings_before);
+  gw.signal(SIGCONT);
+  collect(500ms);
+  gw.signal(SIGTERM);
+  collect(500ms);
+  EXPECT_EQ(gw.wait(5s), 0);
+  EXPECT_EQ(count("STOPPING=1"), 1);
+  ::close(fd);
+}
