@@ -4,14 +4,13 @@ add_subdirectory(model)
 add_library(brake_report STATIC sim/report.cpp sim/svg_plot.cpp)
 target_include_directories(brake_report PUBLIC sim)
 target_link_libraries(brake_report PUBLIC brake_plant nlohmann_json::nlohmann_json PRIVATE brake_warnings)
+target_compile_definitions(brake_report PRIVATE BRAKE_SOURCE_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
 
 add_executable(brake-sim sim/brake_sim.cpp)
 target_link_libraries(brake-sim PRIVATE brake_report brake_warnings CLI11::CLI11)
-target_compile_definitions(brake-sim PRIVATE BRAKE_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
 
 add_executable(brake-plant realtime/brake_plant.cpp)
 target_link_libraries(brake-plant PRIVATE brake_report brake_runtime brake_warnings CLI11::CLI11)
-target_compile_definitions(brake-plant PRIVATE BRAKE_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
 
 install(TARGETS brake-sim brake-plant RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/brake-gateway/scenarios FILES_MATCHING PATTERN "*.toml")

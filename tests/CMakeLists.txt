@@ -33,3 +33,9 @@ target_compile_definitions(system_vcan_tests PRIVATE
   BRAKE_SIM="$<TARGET_FILE:brake-sim>" BRAKECTL="$<TARGET_FILE:brakectl>")
 add_dependencies(system_vcan_tests brake-gatewayd brake-plant brake-sim brakectl)
 add_vcan_test(NAME system_vcan COMMAND $<TARGET_FILE:system_vcan_tests> TIMEOUT 600)
+
+# The systemd unit and the DEB package (label packaging).
+add_test(NAME systemd_unit_and_package
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/systemd/unit_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+                 $<TARGET_FILE:brake-gatewayd>)
+set_tests_properties(systemd_unit_and_package PROPERTIES LABELS packaging TIMEOUT 300 RESOURCE_LOCK package)

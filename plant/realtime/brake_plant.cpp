@@ -126,7 +126,7 @@ class PlantRun {
 int main(int argc, char** argv) {
   CLI::App app{"brake-plant: the train model on CAN, in real time, against brake-gatewayd"};
   std::string interface, scenario_name, csv, plot;
-  std::string scenario_dir = BRAKE_SCENARIO_DIR;
+  std::string scenario_dir = bpl::default_scenario_dir();
   double lead_in_s = 1.0;
   bool json = false;
   app.add_option("--interface", interface, "CAN interface")->required();

@@ -74,7 +74,7 @@ int run_all(const std::filesystem::path& dir, bool json, const std::string& plot
 int main(int argc, char** argv) {
   CLI::App app{"brake-sim: the train model and the gateway's controller in lockstep, without CAN"};
   std::string scenario_name, mode_text = "decel", csv, plot, plot_dir;
-  std::string scenario_dir = BRAKE_SCENARIO_DIR;
+  std::string scenario_dir = bpl::default_scenario_dir();
   bool all = false, json = false;
   app.add_option("--scenario", scenario_name, "Scenario name (in --scenario-dir) or a scenario file");
   app.add_option("--mode", mode_text, "Control mode")->check(CLI::IsMember({"nominal", "decel", "pi"}));

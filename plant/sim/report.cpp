@@ -1,9 +1,20 @@
 #include "report.hpp"
 
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 
 namespace brake::plant {
+
+std::string default_scenario_dir() {
+  if (const char* dir = std::getenv("BRAKE_SCENARIO_DIR")) return dir;
+  if (std::filesystem::is_directory(BRAKE_SOURCE_SCENARIO_DIR)) return BRAKE_SOURCE_SCENARIO_DIR;
+  // Installed: PREFIX/bin/brake-sim next to PREFIX/share/brake-gateway/scenarios.
+  std::error_code error;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", error);
+  return (exe.parent_path().parent_path() / "share/brake-gateway/scenarios").string();
+}
 
 nlohmann::json metrics_json(const std::string& scenario, const std::string& mode, const Metrics& m) {
   return {{"scenario", scenario},       {"mode", mode},

@@ -11,6 +11,10 @@
 
 namespace brake::plant {
 
+// Where scenario names are looked up: $BRAKE_SCENARIO_DIR, else the source
+// tree this was built from, else PREFIX/share/brake-gateway/scenarios of the install.
+std::string default_scenario_dir();
+
 nlohmann::json metrics_json(const std::string& scenario, const std::string& mode, const Metrics& m);
 std::string metrics_line(const std::string& scenario, const std::string& mode, const Metrics& m);
 void write_csv(const std::string& file, const std::vector<TracePoint>& trace);
