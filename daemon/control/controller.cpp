@@ -100,10 +100,21 @@ double Controller::nominal_force(const Inputs& in, bool& pressures_ok, bool& ed_
 double Controller::disturbance_correction(bool braking, bool usable, bool sliding, double speed,
                                           double nominal_decel) noexcept {
   const auto& k = config_.control;
-  if (!braking || !usable) {
+  if (!braking) {
     estimating_ = false;
     braking_time_s_ = 0;
     beta_hat_ = beta_final_ = 0;
+    return 0;
+  }
+  // Unusable feedback: nominal for this period. A short gap (a late frame) is
+  // ridden through: the estimate is kept and the estimator later integrates
+  // across the gap; only a long loss restarts it, delay included.
+  if (!usable) {
+    gap_s_ += dt_;
+    if (gap_s_ > k.ride_through_s) {
+      estimating_ = false;
+      beta_hat_ = beta_final_ = 0;
+    }
     return 0;
   }
   if (!estimating_) {
@@ -112,9 +123,10 @@ double Controller::disturbance_correction(bool braking, bool usable, bool slidin
     braking_time_s_ = 0;
     beta_hat_ = 0;
   } else {
-    beta_hat_ = estimator_.update(speed, nominal_decel, dt_);
-    braking_time_s_ += dt_;
+    beta_hat_ = estimator_.update(speed, nominal_decel, dt_ + gap_s_);
+    braking_time_s_ += dt_ + gap_s_;
   }
+  gap_s_ = 0;
   if (braking_time_s_ < k.delay_s) {
     beta_final_ = 0;
     return 0;
@@ -290,7 +302,7 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   s.brake_active = braking;
   s.emergency = emergency;
   s.beta_hat = beta_hat_;
-  s.beta_hat_final = (k.mode == Mode::decel) ? beta_final_ : 0.0;
+  s.beta_hat_final = (k.mode == Mode::decel) ? -correction : 0.0;  // what was applied this period
   s.target_decel_mps2 = target_decel_;
   s.measured_decel_mps2 = reference_.decel_mps2();
   s.reference_speed_mps = speed;

@@ -152,11 +152,26 @@ void GatewayService::report(double now_s) {
   std::array<char, 192> faults{};
   describe_faults(flags, faults);
 
+  // Onsets are remembered, so a fault that comes and goes between two log
+  // lines the limit lets through is still reported.
+  const auto risen = static_cast<std::uint16_t>(flags & ~previous_flags_);
+  previous_flags_ = flags;
+  if (risen) {
+    risen_since_log_ = static_cast<std::uint16_t>(risen_since_log_ | risen);
+    ++onsets_since_log_;
+  }
   unsigned long held = 0;
-  if (flags != logged_flags_ && fault_log_.allow(now_s, held)) {
+  if ((flags != logged_flags_ || risen_since_log_) && fault_log_.allow(now_s, held)) {
     if (flags) log_.warn("faults: {} (mode {}{})", faults.data(), mode_name(status.mode), status.degraded ? ", degraded" : "");
     else log_.info("faults cleared (mode {})", mode_name(status.mode));
+    if (const auto gone = static_cast<std::uint16_t>(risen_since_log_ & ~flags)) {
+      std::array<char, 192> text{};
+      describe_faults(gone, text);
+      log_.warn("faults that came and went since the last report: {} ({} onsets)", text.data(), onsets_since_log_);
+    }
     logged_flags_ = flags;
+    risen_since_log_ = 0;
+    onsets_since_log_ = 0;
   }
   const auto& rejected = gateway_.inputs().rejections();
   if (rejected.total() != logged_rejections_ && rejection_log_.allow(now_s, held)) {

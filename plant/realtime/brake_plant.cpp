@@ -87,7 +87,7 @@ class PlantRun {
       const auto& g = bus_.gateway();
       if (g.mode >= 0 && static_cast<std::size_t>(g.mode) < mode_periods_.size())
         ++mode_periods_[static_cast<std::size_t>(g.mode)];
-      if (keep_trace_)
+      if (keep_trace_ && !model_.stopped())
         result_.trace.push_back({model_.time_s(), model_.speed_mps(), model_.decel_mps2(), model_.target_decel_mps2(),
                                  g.beta_hat, g.beta_hat_final});
       if (model_.stopped() || model_.time_s() >= scenario_.time_limit_s) {

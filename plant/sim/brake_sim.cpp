@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <fstream>
 #include <map>
 
 #include "brake/plant/lockstep.hpp"
@@ -22,16 +23,38 @@ const std::vector<std::string> kMatrix = {
     "ramp-varying", "load-aw3-reported-aw0-actual", "pressure-sensor-5pct", "ed-feedback-10pct", "combined",
     "antiskid-low-adhesion", "ato-1", "ato-2"};
 
+void print_header() {
+  std::printf("%-30s | %-21s | %-21s | %-21s | %-21s | %-17s\n", "", "avg decel diff", "", "max inst diff", "",
+              "valve actions");
+  std::printf("%-30s | %10s %10s | %10s %10s | %10s %10s | %10s %10s | %5s %5s %5s\n", "scenario", "decel",
+              "nominal", "paper dec", "paper nom", "decel", "nominal", "paper dec", "paper nom", "dec", "nom", "rate");
+}
+
+void print_row(const std::string& name, const bpl::Metrics& dm, const bpl::Metrics& nm) {
+  const auto paper = bpl::paper_row(name);
+  const double rate = nm.valve_actions ? double(dm.valve_actions) / nm.valve_actions - 1 : 0;
+  char paper_avg_d[16] = "", paper_avg_n[16] = "", paper_max_d[16] = "", paper_max_n[16] = "";
+  if (paper) {
+    // Table 2 gives average decelerations, not differences: shown as given, with a '*'.
+    std::snprintf(paper_avg_d, sizeof paper_avg_d, paper->average_is_absolute ? "%.3f*" : "%+.3f", paper->avg_decel);
+    std::snprintf(paper_avg_n, sizeof paper_avg_n, paper->average_is_absolute ? "%.3f*" : "%+.3f", paper->avg_nominal);
+    std::snprintf(paper_max_d, sizeof paper_max_d, "%+.3f", paper->max_decel);
+    std::snprintf(paper_max_n, sizeof paper_max_n, "%+.3f", paper->max_nominal);
+  }
+  std::printf("%-30s | %+10.3f %+10.3f | %10s %10s | %+10.3f %+10.3f | %10s %10s | %5u %5u %+4.0f%%\n", name.c_str(),
+              dm.avg_decel_diff, nm.avg_decel_diff, paper_avg_d, paper_avg_n, dm.max_inst_decel_diff,
+              nm.max_inst_decel_diff, paper_max_d, paper_max_n, dm.valve_actions, nm.valve_actions, 100 * rate);
+}
+
+void print_footer() {
+  std::printf("* Table 2 reports the average deceleration itself. Valve rate: decel over nominal (paper Table 4: at "
+              "most +36%%).\n");
+}
+
 int run_all(const std::filesystem::path& dir, bool json, const std::string& plot_dir) {
   const auto config = bc::paper_test_train();
   const auto start = std::chrono::steady_clock::now();
-  if (!json) {
-    std::printf("%-30s | %-21s | %-21s | %-21s | %-21s | %-17s\n", "", "avg decel diff", "", "max inst diff", "",
-                "valve actions");
-    std::printf("%-30s | %10s %10s | %10s %10s | %10s %10s | %10s %10s | %5s %5s %5s\n", "scenario", "decel",
-                "nominal", "paper dec", "paper nom", "decel", "nominal", "paper dec", "paper nom", "dec", "nom",
-                "rate");
-  }
+  if (!json) print_header();
   for (const auto& name : kMatrix) {
     const auto scenario = bpl::find_scenario(name, dir);
     const bool plot = !plot_dir.empty();
@@ -39,33 +62,45 @@ int run_all(const std::filesystem::path& dir, bool json, const std::string& plot
     const auto n = bpl::run_lockstep(scenario, bc::Mode::nominal, config, plot);
     if (plot)
       bpl::write_plot(plot_dir + "/" + name + ".svg", name + " (" + scenario.paper_reference + ")",
-                 {{"decel", &d.trace}, {"nominal", &n.trace}});
+                      {{"decel", &d.trace}, {"nominal", &n.trace}});
     if (json) {
       std::cout << bpl::metrics_json(name, "decel", d.metrics).dump() << "\n"
                 << bpl::metrics_json(name, "nominal", n.metrics).dump() << "\n";
       continue;
     }
-    const auto paper = bpl::paper_row(name);
-    const auto& dm = d.metrics;
-    const auto& nm = n.metrics;
-    const double rate = nm.valve_actions ? double(dm.valve_actions) / nm.valve_actions - 1 : 0;
-    char paper_avg_d[16] = "", paper_avg_n[16] = "", paper_max_d[16] = "", paper_max_n[16] = "";
-    if (paper) {
-      // Table 2 gives average decelerations, not differences: shown as given, with a '*'.
-      std::snprintf(paper_avg_d, sizeof paper_avg_d, paper->average_is_absolute ? "%.3f*" : "%+.3f", paper->avg_decel);
-      std::snprintf(paper_avg_n, sizeof paper_avg_n, paper->average_is_absolute ? "%.3f*" : "%+.3f", paper->avg_nominal);
-      std::snprintf(paper_max_d, sizeof paper_max_d, "%+.3f", paper->max_decel);
-      std::snprintf(paper_max_n, sizeof paper_max_n, "%+.3f", paper->max_nominal);
-    }
-    std::printf("%-30s | %+10.3f %+10.3f | %10s %10s | %+10.3f %+10.3f | %10s %10s | %5u %5u %+4.0f%%\n", name.c_str(),
-                dm.avg_decel_diff, nm.avg_decel_diff, paper_avg_d, paper_avg_n, dm.max_inst_decel_diff,
-                nm.max_inst_decel_diff, paper_max_d, paper_max_n, dm.valve_actions, nm.valve_actions, 100 * rate);
+    print_row(name, d.metrics, n.metrics);
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!json)
-    std::printf("* Table 2 reports the average deceleration itself. Valve rate: decel over nominal (paper Table 4: at "
-                "most +36%%).\nmatrix: %zu scenarios x 2 modes in %.2f s wall\n",
-                kMatrix.size(), wall);
+  if (!json) {
+    print_footer();
+    std::printf("matrix: %zu scenarios x 2 modes in %.2f s wall\n", kMatrix.size(), wall);
+  }
+  return 0;
+}
+
+// Rows from other runs' metrics (brake-plant --json over CAN), one line per
+// run; a scenario gets a row when both its decel and nominal runs are there.
+int print_rows_from(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw bpl::ScenarioError(file + ": cannot open");
+  std::map<std::string, std::map<std::string, bpl::Metrics>> runs;
+  std::vector<std::string> order;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (line.empty()) continue;
+    const auto j = nlohmann::json::parse(line, nullptr, false);
+    if (j.is_discarded() || !j.contains("scenario") || !j.contains("mode"))
+      throw bpl::ScenarioError(file + ":" + std::to_string(number) + ": not a metrics object");
+    const auto name = j["scenario"].get<std::string>();
+    if (!runs.count(name)) order.push_back(name);
+    runs[name][j["mode"].get<std::string>()] = bpl::metrics_from_json(j);
+  }
+  print_header();
+  for (const auto& name : order) {
+    const auto& modes = runs[name];
+    if (modes.count("decel") && modes.count("nominal")) print_row(name, modes.at("decel"), modes.at("nominal"));
+  }
+  print_footer();
   return 0;
 }
 
@@ -84,9 +119,29 @@ int main(int argc, char** argv) {
   app.add_option("--plot", plot, "Write an SVG plot of deceleration against time for all three modes");
   app.add_option("--plot-dir", plot_dir, "With --all: one SVG per scenario in this directory");
   app.add_option("--scenario-dir", scenario_dir, "Where scenario names are looked up");
+  std::string rows_from;
+  std::vector<std::string> plot_traces;
+  app.add_option("--rows-from", rows_from, "Print the table for runs in this file (JSON lines, e.g. brake-plant --json)");
+  app.add_option("--plot-trace", plot_traces, "LABEL=CSV: with --plot, plot these traces (brake-plant --csv) instead");
   CLI11_PARSE(app, argc, argv);
   try {
     if (all) return run_all(scenario_dir, json, plot_dir);
+    if (!rows_from.empty()) return print_rows_from(rows_from);
+    if (!plot_traces.empty()) {
+      if (plot.empty()) throw bpl::ScenarioError("--plot-trace needs --plot FILE");
+      std::vector<std::vector<bpl::TracePoint>> traces;
+      std::vector<std::string> labels;
+      for (const auto& t : plot_traces) {
+        const auto eq = t.find('=');
+        if (eq == std::string::npos) throw bpl::ScenarioError(t + ": expected LABEL=CSV");
+        labels.push_back(t.substr(0, eq));
+        traces.push_back(bpl::read_csv(t.substr(eq + 1)));
+      }
+      std::vector<bpl::PlotSeries> series;
+      for (std::size_t i = 0; i < traces.size(); ++i) series.push_back({labels[i], &traces[i]});
+      bpl::write_plot(plot, scenario_name.empty() ? "deceleration" : scenario_name, series);
+      return 0;
+    }
     if (scenario_name.empty()) {
       std::cerr << "brake-sim: give --scenario NAME|FILE or --all\n";
       return 2;

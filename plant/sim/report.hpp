@@ -17,7 +17,11 @@ std::string default_scenario_dir();
 
 nlohmann::json metrics_json(const std::string& scenario, const std::string& mode, const Metrics& m);
 std::string metrics_line(const std::string& scenario, const std::string& mode, const Metrics& m);
+// The inverse of metrics_json, for tables of other runs.
+Metrics metrics_from_json(const nlohmann::json& j);
 void write_csv(const std::string& file, const std::vector<TracePoint>& trace);
+// A trace written by write_csv; throws ScenarioError naming the file and line.
+std::vector<TracePoint> read_csv(const std::string& file);
 void write_plot(const std::string& file, const std::string& title, const std::vector<PlotSeries>& series);
 
 }  // namespace brake::plant

@@ -258,6 +258,30 @@ TEST(Controller, StalePressureFeedbackDropsDecelToNominal) {
   EXPECT_EQ(out.status.beta_hat_final, 0.0);
 }
 
+TEST(Controller, ALateFrameIsRiddenThroughButALongLossRestartsTheEstimator) {
+  PointMassLoop loop;
+  loop.true_friction_motor = loop.true_friction_trailer = 0.5;
+  bc::Controller controller(loop.config);
+  while (loop.time < 8) loop.advance(controller.step(loop.inputs()));
+  const double held = controller.outputs().status.beta_hat_final;
+  ASSERT_GT(held, 0.2);
+  auto stale = [&](int periods) {
+    for (int k = 0; k < periods; ++k) {
+      auto in = loop.inputs();
+      in.bogies[2].speed_valid = false;
+      loop.advance(controller.step(in));
+      EXPECT_EQ(controller.outputs().status.mode, bc::Mode::nominal);
+    }
+    loop.advance(controller.step(loop.inputs()));
+  };
+  stale(3);  // 30 ms: a late frame
+  EXPECT_EQ(controller.outputs().status.mode, bc::Mode::decel);
+  EXPECT_NEAR(controller.outputs().status.beta_hat_final, held, loop.config.control.dead_zone_mps2);
+  stale(60);  // 0.6 s: longer than ride_through_s, the estimate and its delay start again
+  EXPECT_EQ(controller.outputs().status.beta_hat_final, 0.0);
+  EXPECT_LT(std::abs(controller.outputs().status.beta_hat), 0.05);
+}
+
 TEST(Controller, NonFiniteInputsNeverReachAnOutput) {
   PointMassLoop loop;
   bc::Controller controller(loop.config);

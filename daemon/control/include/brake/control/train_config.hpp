@@ -69,6 +69,7 @@ struct ControlConfig {
   double dead_zone_mps2 = 0.05;     // c0
   double beta_limit_mps2 = 1.0;     // |beta_hat_final| bound: a failed sensor cannot ask for unlimited force
   double slide_hold_s = 1.0;        // a slide flag counts this long after it clears (anti-skid rule)
+  double ride_through_s = 0.5;      // unusable feedback shorter than this keeps beta_hat (a late frame is not a new brake)
   // The PI deceleration-feedback reference (Nankyo et al., the paper's [6-8]).
   double pi_kp = 0.5;
   double pi_ki = 0.4;               // 1/s
