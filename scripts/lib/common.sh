@@ -13,6 +13,9 @@ brake_packages=(
   libsystemd-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   qemu-system-x86 busybox-static can-utils cpio iproute2 systemd
 )
+# The sanitizer and fuzzing build (scripts/test, scripts/fuzz).
+sanitize_packages=(clang libclang-rt-14-dev)
+sanitize_dir=${SANITIZE_BUILD_DIR:-$project/build-sanitize}
 
 install_missing() {
   local missing=() p
@@ -35,4 +38,15 @@ build_project() {
 # apt-cache (used by the VM harness to find Debian's kernel) needs package lists.
 ensure_apt_lists() {
   [ -n "$(ls -A /var/lib/apt/lists 2>/dev/null | grep -v -e lock -e partial)" ] || apt-get update -qq
+}
+
+# clang with AddressSanitizer + UndefinedBehaviorSanitizer (any finding is
+# fatal) and libFuzzer coverage, for the unit and scenario tests and the fuzz
+# targets. Only what those need is built.
+build_sanitize() {
+  local flags="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -fsanitize=fuzzer-no-link"
+  CC=clang CXX=clang++ cmake -S "$project" -B "$sanitize_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBRAKE_FUZZ=ON \
+    -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" >/dev/null
+  cmake --build "$sanitize_dir" -j "$(nproc)" --target unit_tests scenario_tests \
+    frame_fuzz candump_fuzz config_fuzz scenario_fuzz
 }
