@@ -1,3 +1,5 @@
+add_subdirectory(fuzz)
+
 # Unit tests (label unit): pure code, no CAN, fast.
 add_executable(unit_tests
   unit/crc8_test.cpp unit/e2e_test.cpp unit/codec_test.cpp unit/candump_test.cpp unit/dbc_test.cpp
