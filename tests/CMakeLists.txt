@@ -41,3 +41,14 @@ add_test(NAME systemd_unit_and_package
          COMMAND ${PROJECT_SOURCE_DIR}/tests/systemd/unit_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
                  $<TARGET_FILE:brake-gatewayd>)
 set_tests_properties(systemd_unit_and_package PROPERTIES LABELS packaging TIMEOUT 300 RESOURCE_LOCK package)
+
+# Faults injected into the running daemon and plant (label vcan).
+add_executable(fault_injection_vcan_tests vcan/fault_injection_test.cpp)
+target_link_libraries(fault_injection_vcan_tests PRIVATE brake_socketcan brake_proto brake_warnings
+                      nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(fault_injection_vcan_tests PRIVATE
+  BRAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  BRAKE_GATEWAYD="$<TARGET_FILE:brake-gatewayd>" BRAKE_PLANT="$<TARGET_FILE:brake-plant>"
+  BRAKE_SIM="$<TARGET_FILE:brake-sim>" BRAKECTL="$<TARGET_FILE:brakectl>")
+add_dependencies(fault_injection_vcan_tests brake-gatewayd brake-plant)
+add_vcan_test(NAME fault_injection_vcan COMMAND $<TARGET_FILE:fault_injection_vcan_tests> TIMEOUT 600)

@@ -45,6 +45,10 @@ class Process {
       waitpid(pid_, nullptr, 0);
     }
   }
+  Process(Process&& other) noexcept
+      : stdout_file_(std::move(other.stdout_file_)), stderr_file_(std::move(other.stderr_file_)), pid_(other.pid_) {
+    other.pid_ = -1;
+  }
   Process(const Process&) = delete;
   Process& operator=(const Process&) = delete;
 

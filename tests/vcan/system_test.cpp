@@ -1,133 +1,14 @@
 // brake-gatewayd and brake-plant closing the loop on vcan (run through
 // tests/vm/run-in-vm): agreement with brake-sim, a clean candump, and the
 // faults of DESIGN.md "Safety behaviour" against the running processes.
-#include <gtest/gtest.h>
-#include <poll.h>
 #include <sys/socket.h>
 #include <sys/un.h>
 
-#include <atomic>
-#include <cmath>
-#include <cstdlib>
-#include <mutex>
-#include <nlohmann/json.hpp>
-#include <optional>
-#include <thread>
-
-#include "brake/proto/candump.hpp"
-#include "brake/proto/codec.hpp"
-#include "brake/socketcan/can_socket.hpp"
-#include "process.hpp"
+#include "system_fixture.hpp"
 
 namespace bp = brake::proto;
-namespace bs = brake::socketcan;
-using brake::test::Process;
+using namespace brake::test;
 using namespace std::chrono_literals;
-
-namespace {
-
-constexpr const char* kIface = "vcan0";
-const std::string kConfig = BRAKE_SOURCE_DIR "/systemd/brake-gateway.toml";
-
-std::string tmp(const std::string& name) { return "/tmp/system-test-" + name; }
-
-void run(const std::string& command) { ASSERT_EQ(std::system(command.c_str()), 0) << command; }
-
-Process gatewayd(const std::string& mode, const std::string& name, std::vector<std::string> env = {}) {
-  return Process({BRAKE_GATEWAYD, "--config", kConfig, "--interface", kIface, "--mode", mode}, tmp(name),
-                 std::move(env));
-}
-
-Process plant(const std::string& scenario, const std::string& name) {
-  return Process({BRAKE_PLANT, "--interface", kIface, "--scenario", scenario, "--scenario-dir",
-                  BRAKE_SOURCE_DIR "/plant/scenarios", "--json"},
-                 tmp(name));
-}
-
-// friction-0.5 from 60 km/h: the fault tests need a brake application, not the whole stop from 140.
-std::string short_scenario() {
-  const auto file = tmp("friction-0.5-60kmh.toml");
-  std::ofstream(file) << "name = \"friction-0.5-60kmh\"\n[train]\nload = \"AW3\"\ninitial_speed_kmh = 60\n"
-                         "[friction]\nconstant = 0.5\n[command]\nmode = \"service\"\nlevel = 100\n";
-  return file;
-}
-
-struct Seen {
-  double time_s;
-  bp::Frame frame;
-};
-
-// Every frame on the bus, with its kernel receive time.
-class BusRecorder {
- public:
-  BusRecorder() : socket_(kIface, {}, 0), thread_([this] { loop(); }) {}
-  ~BusRecorder() {
-    stop_ = true;
-    thread_.join();
-  }
-  std::vector<Seen> frames() const {
-    std::lock_guard lock(mutex_);
-    return frames_;
-  }
-  std::size_t size() const {
-    std::lock_guard lock(mutex_);
-    return frames_.size();
-  }
-
- private:
-  void loop() {
-    while (!stop_) {
-      pollfd p{socket_.native_handle(), POLLIN, 0};
-      if (poll(&p, 1, 50) <= 0) continue;
-      bs::Received r;
-      while (socket_.receive(r) == bs::ReceiveResult::frame) {
-        std::lock_guard lock(mutex_);
-        frames_.push_back({static_cast<double>(r.timestamp.tv_sec) + 1e-9 * static_cast<double>(r.timestamp.tv_nsec),
-                           r.frame});
-      }
-    }
-  }
-  bs::CanSocket socket_;
-  mutable std::mutex mutex_;
-  std::vector<Seen> frames_;
-  std::atomic<bool> stop_{false};
-  std::thread thread_;
-};
-
-std::optional<bp::Decoded> decode(const bp::Frame& f) {
-  bp::Decoded d;
-  if (bp::unpack(f, d) != bp::FrameError::none) return std::nullopt;
-  return d;
-}
-
-bool from_train(const bp::Frame& f) {
-  const auto a = bp::find_address(f.id, f.extended);
-  return a && a->message->sender != bp::Sender::gateway;
-}
-
-// Waits until `predicate(frames)` holds or `timeout` passes.
-template <class Predicate>
-bool wait_for(const BusRecorder& bus, Predicate predicate, std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    if (predicate(bus.frames())) return true;
-    std::this_thread::sleep_for(20ms);
-  }
-  return false;
-}
-
-nlohmann::json last_json_line(const std::string& text) {
-  const auto end = text.find_last_not_of('\n');
-  const auto start = text.rfind('\n', end);
-  return nlohmann::json::parse(text.substr(start == std::string::npos ? 0 : start + 1, end + 1));
-}
-
-class System : public ::testing::Test {
- protected:
-  void SetUp() override { run(std::string("ip link set ") + kIface + " up"); }
-};
-
-}  // namespace
 
 // ---- closed loop ------------------------------------------------------------------
 
