@@ -114,6 +114,13 @@ bool wait_for(const BusRecorder& bus, Predicate predicate, std::chrono::millisec
   return false;
 }
 
+// How many frames with this ID decode cleanly.
+inline std::size_t decoded_count(const BusRecorder& bus, std::uint32_t id) {
+  std::size_t n = 0;
+  for (const auto& s : bus.frames()) n += s.frame.id == id && decode(s.frame).has_value();
+  return n;
+}
+
 inline nlohmann::json last_json_line(const std::string& text) {
   const auto end = text.find_last_not_of('\n');
   const auto start = text.rfind('\n', end);

@@ -276,3 +276,61 @@ TEST_F(System, ReadyStatusAndWatchdogArriveOnTheNotifySocketAndStoppingOnSigterm
   EXPECT_EQ(count("STOPPING=1"), 1);
   ::close(fd);
 }
+
+// ---- real-time set-up as an unprivileged user --------------------------------------
+
+namespace {
+
+// brake-gatewayd as `nobody`, with the resource limits the unit gives it (or none).
+Process unprivileged_gatewayd(const std::string& name, bool with_limits) {
+  std::vector<std::string> argv;
+  if (with_limits) argv = {"prlimit", "--rtprio=90:90", "--memlock=67108864:67108864"};
+  for (const char* a : {"setpriv", "--reuid=65534", "--regid=65534", "--clear-groups", "--", BRAKE_GATEWAYD,
+                        "--config", BRAKE_SOURCE_DIR "/systemd/brake-gateway.toml", "--interface", kIface})
+    argv.emplace_back(a);
+  if (!with_limits) argv.insert(argv.begin(), {"prlimit", "--rtprio=0:0", "--memlock=65536:65536"});
+  return Process(argv, tmp(name));
+}
+
+std::size_t count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+}  // namespace
+
+TEST_F(System, AsAnUnprivilegedUserWithTheUnitsLimitsTheLoopGetsFifoAndLockedMemory) {
+  BusRecorder bus;
+  auto gw = unprivileged_gatewayd("gatewayd-nobody", true);
+  std::this_thread::sleep_for(1s);
+  EXPECT_GT(decoded_count(bus, 0x500), 50u) << gw.err();
+  // prlimit and setpriv exec, so the pid is the daemon's: SCHED_FIFO (policy 1) at 80, memory locked.
+  std::ifstream stat("/proc/" + std::to_string(gw.pid()) + "/stat");
+  std::string field;
+  std::vector<std::string> fields;
+  while (stat >> field) fields.push_back(field);
+  ASSERT_GT(fields.size(), 41u);
+  EXPECT_EQ(fields[39], "80") << "rt_priority";
+  EXPECT_EQ(fields[40], "1") << "policy";
+  std::ifstream status("/proc/" + std::to_string(gw.pid()) + "/status");
+  std::string line, locked;
+  while (std::getline(status, line))
+    if (line.rfind("VmLck:", 0) == 0) locked = line;
+  EXPECT_EQ(locked.find(" 0 kB"), std::string::npos) << locked;
+  gw.signal(SIGTERM);
+  EXPECT_EQ(gw.wait(5s), 0) << gw.err();
+  EXPECT_EQ(count(gw.err(), "refused"), 0u) << gw.err();
+}
+
+TEST_F(System, WhereTheSystemRefusesRealTimeOneClearWarningEachAndTheLoopRunsOn) {
+  BusRecorder bus;
+  auto gw = unprivileged_gatewayd("gatewayd-refused", false);
+  std::this_thread::sleep_for(1s);
+  EXPECT_GT(decoded_count(bus, 0x500), 50u) << gw.err();
+  gw.signal(SIGTERM);
+  EXPECT_EQ(gw.wait(5s), 0) << gw.err();
+  const auto log = gw.err();
+  EXPECT_EQ(count(log, "SCHED_FIFO priority 80 (raise LimitRTPRIO) refused"), 1u) << log;
+  EXPECT_EQ(count(log, "mlockall (raise LimitMEMLOCK) refused"), 1u) << log;
+}
