@@ -37,6 +37,7 @@ add_subdirectory(proto)
 add_subdirectory(daemon)
 add_subdirectory(plant)
 add_subdirectory(systemd)
+add_subdirectory(bench)
 # libFuzzer targets in a clang build with sanitizers (scripts/fuzz); else corpus replays.
 option(BRAKE_FUZZ "Build the fuzz targets as libFuzzer binaries (clang)" OFF)
 if(BUILD_TESTING)

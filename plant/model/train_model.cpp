@@ -34,7 +34,7 @@ const control::Curve& ed_physical_limit() {
 }  // namespace
 
 TrainModel::TrainModel(const control::TrainConfig& train, const Scenario& scenario)
-    : train_(train), scenario_(scenario), rng_(scenario.seed) {
+    : train_(train), scenario_(scenario), noise_(scenario.seed), ed_lag_gain_(1 - std::exp(-kStep / kEdTauS)) {
   speed_ = scenario.initial_speed_mps;
   for (std::size_t c = 0; c < train_.car_count; ++c) {
     const auto& car = train_.cars[c];
@@ -94,7 +94,7 @@ void TrainModel::step(const Targets& targets) noexcept {
       for (std::size_t a = c * kAxlesPerCar; a < (c + 1) * kAxlesPerCar; ++a) car_slides = car_slides || axles_[a].sliding;
       target = car_slides ? 0.0 : std::min(targets.ed_request_n[c], ed_physical_limit()(speed_));
     }
-    ed_achieved_n_[c] += (target - ed_achieved_n_[c]) * (1 - std::exp(-dt / kEdTauS));
+    ed_achieved_n_[c] += (target - ed_achieved_n_[c]) * ed_lag_gain_;
   }
 
   double fastest = 0;
@@ -108,7 +108,7 @@ void TrainModel::step(const Targets& targets) noexcept {
     const double target = backup ? backup_pressure_pa(b) : targets.pressure_pa[b];
     // The bogie unit's loop sees the pilot pressure through its own transducer.
     const double measured = cylinders_[b].pilot_pa() * scenario_.pressure_gain + scenario_.pressure_offset_pa +
-                            kPressureNoisePa * noise_(rng_);
+                            kPressureNoisePa * noise_();
     cylinders_[b].step(target, measured, dump);
 
     const double ep = control::bogie_force_n(train_.brake, friction(car), cylinders_[b].pressure_pa());
@@ -143,7 +143,8 @@ void TrainModel::step(const Targets& targets) noexcept {
 
   const double v_kmh = speed_ * 3.6;
   const double resistance = mass_static_kg_ * kGravity * (davis_.a + davis_.b * v_kmh + davis_.c * v_kmh * v_kmh) / 1000;
-  const double gradient = mass_static_kg_ * kGravity * std::sin(std::atan(scenario_.gradient_per_mille(position_) / 1000));
+  const double slope = scenario_.gradient_per_mille(position_) / 1000;
+  const double gradient = mass_static_kg_ * kGravity * slope / std::sqrt(1 + slope * slope);  // sin(atan(slope))
   if (speed_ > 0) {
     decel_ = (braking_force + resistance + gradient) / mass_equivalent_kg_;
     const double next = std::max(0.0, speed_ - decel_ * dt);
@@ -155,7 +156,10 @@ void TrainModel::step(const Targets& targets) noexcept {
   // A stopped train does not roll: the axles stop with it.
   if (speed_ == 0)
     for (auto& a : axles_) a.speed_mps = 0, a.sliding = false, a.wsp_dumping = false;
-  update_sensors();
+  if (++steps_since_sample_ == kStepsPerSensorSample) {
+    steps_since_sample_ = 0;
+    update_sensors();
+  }
   for (std::size_t b = 0; b < train_.bogie_count(); ++b) bogie_readings_[b].backup_active = backup;
 }
 
@@ -165,19 +169,19 @@ void TrainModel::update_sensors() noexcept {
     auto& r = bogie_readings_[b];
     for (std::size_t k = 0; k < kAxlesPerBogie; ++k) {
       const auto& axle = axles_[b * kAxlesPerBogie + k];
-      r.axle_speed_mps[k] = std::max(0.0, axle.speed_mps + (axle.speed_mps > 0 ? kSpeedNoiseMps * noise_(rng_) : 0.0));
+      r.axle_speed_mps[k] = std::max(0.0, axle.speed_mps + (axle.speed_mps > 0 ? kSpeedNoiseMps * noise_() : 0.0));
       r.sliding[k] = axle.wsp_dumping;
     }
     r.cylinder_pressure_pa = std::max(0.0, cylinders_[b].pressure_pa() * scenario_.pressure_gain +
-                                               scenario_.pressure_offset_pa + kPressureNoisePa * noise_(rng_));
+                                               scenario_.pressure_offset_pa + kPressureNoisePa * noise_());
     r.load_pressure_pa = load.air_spring_aw0_pa + scenario_.reported_load_fraction *
                                                      (load.air_spring_aw3_pa - load.air_spring_aw0_pa) +
-                         kLoadNoisePa * noise_(rng_);
+                         kLoadNoisePa * noise_();
   }
   for (std::size_t c = 0; c < train_.car_count; ++c) {
     auto& r = ed_readings_[c];
     const bool motor = train_.cars[c].motor;
-    r.achieved_n = motor ? std::max(0.0, ed_achieved_n_[c] * scenario_.ed_feedback_gain + kEdNoiseN * noise_(rng_)) : 0.0;
+    r.achieved_n = motor ? std::max(0.0, ed_achieved_n_[c] * scenario_.ed_feedback_gain + kEdNoiseN * noise_()) : 0.0;
     r.available_n = motor && scenario_.ed_enabled ? ed_physical_limit()(speed_) : 0.0;
   }
 }

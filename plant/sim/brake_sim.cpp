@@ -18,11 +18,6 @@ namespace bpl = brake::plant;
 
 namespace {
 
-const std::vector<std::string> kMatrix = {
-    "table2-full-service-pneumatic", "table2-fast-blended", "friction-0.5", "friction-speed", "uphill-25",
-    "ramp-varying", "load-aw3-reported-aw0-actual", "pressure-sensor-5pct", "ed-feedback-10pct", "combined",
-    "antiskid-low-adhesion", "ato-1", "ato-2"};
-
 void print_header() {
   std::printf("%-30s | %-21s | %-21s | %-21s | %-21s | %-17s\n", "", "avg decel diff", "", "max inst diff", "",
               "valve actions");
@@ -55,7 +50,8 @@ int run_all(const std::filesystem::path& dir, bool json, const std::string& plot
   const auto config = bc::paper_test_train();
   const auto start = std::chrono::steady_clock::now();
   if (!json) print_header();
-  for (const auto& name : kMatrix) {
+  for (const auto entry : bpl::kPaperMatrix) {
+    const std::string name(entry);
     const auto scenario = bpl::find_scenario(name, dir);
     const bool plot = !plot_dir.empty();
     const auto d = bpl::run_lockstep(scenario, bc::Mode::decel, config, plot);
@@ -73,7 +69,7 @@ int run_all(const std::filesystem::path& dir, bool json, const std::string& plot
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!json) {
     print_footer();
-    std::printf("matrix: %zu scenarios x 2 modes in %.2f s wall\n", kMatrix.size(), wall);
+    std::printf("matrix: %zu scenarios x 2 modes in %.2f s wall\n", bpl::kPaperMatrix.size(), wall);
   }
   return 0;
 }

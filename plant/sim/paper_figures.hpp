@@ -1,9 +1,16 @@
 #pragma once
 // The paper's published figures, printed beside ours by brake-sim --all.
+#include <array>
 #include <optional>
 #include <string_view>
 
 namespace brake::plant {
+
+// Every paper test, in the order of the paper's figures: brake-sim --all runs these.
+inline constexpr std::array<std::string_view, 13> kPaperMatrix = {
+    "table2-full-service-pneumatic", "table2-fast-blended", "friction-0.5", "friction-speed", "uphill-25",
+    "ramp-varying", "load-aw3-reported-aw0-actual", "pressure-sensor-5pct", "ed-feedback-10pct", "combined",
+    "antiskid-low-adhesion", "ato-1", "ato-2"};
 
 struct PaperRow {
   std::string_view scenario;

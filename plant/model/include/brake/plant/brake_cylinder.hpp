@@ -37,7 +37,6 @@ class BrakeCylinder {
 
  private:
   CylinderParams p_;
-  double dt_;
   double pilot_ = 0;
   double cylinder_ = 0;
   bool inflate_cmd_ = false, exhaust_cmd_ = false;
@@ -46,6 +45,8 @@ class BrakeCylinder {
   std::array<std::uint8_t, kDelaySlots> valve_history_{};
   std::size_t head_ = 0;
   std::size_t dead_steps_, valve_steps_;
+  // 1 - exp(-dt/tau) of each first-order lag, once: the step runs 1000 times a simulated second.
+  double fill_gain_, exhaust_gain_, cylinder_gain_, dump_gain_;
 };
 
 }  // namespace brake::plant

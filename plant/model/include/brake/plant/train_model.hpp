@@ -7,10 +7,10 @@
 // and a wheel-slide-protection unit; sensors with gain error and noise.
 // Pure: a fixed step, a seeded generator, no clock.
 #include <array>
-#include <random>
 
 #include "brake/control/train_config.hpp"
 #include "brake/plant/brake_cylinder.hpp"
+#include "brake/plant/gaussian_noise.hpp"
 #include "brake/plant/scenario.hpp"
 
 namespace brake::plant {
@@ -45,6 +45,8 @@ struct Davis {  // running resistance in N per kN of weight, v in km/h (see READ
 class TrainModel {
  public:
   static constexpr double kStep = 0.001;
+  // The bogie and traction units sample their sensors once per bus period.
+  static constexpr int kStepsPerSensorSample = 10;
 
   // `train` is the physical train (masses, rigging); the scenario says what differs from it.
   TrainModel(const control::TrainConfig& train, const Scenario& scenario);
@@ -87,8 +89,9 @@ class TrainModel {
   std::array<double, kMaxCars> ed_achieved_n_{};
   std::array<BogieReadings, kMaxBogies> bogie_readings_{};
   std::array<EdReadings, kMaxCars> ed_readings_{};
-  std::mt19937 rng_;
-  std::normal_distribution<double> noise_{0.0, 1.0};
+  GaussianNoise noise_;
+  int steps_since_sample_ = 0;
+  double ed_lag_gain_;  // 1 - exp(-kStep / tau) of the traction unit's response
   double time_ = 0, speed_ = 0, position_ = 0, decel_ = 0;
   std::uint32_t wsp_dumps_ = 0;
 };

@@ -1,0 +1,110 @@
+// Collects scripts/bench's measurements into one JSON object (one key per
+// figure) and prints them as the README's table.
+//   bench_report --cycle FILE --latency FILE --daemon FILE --machine TEXT [--out FILE]
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+nlohmann::json read_json(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error(file + ": cannot open");
+  return nlohmann::json::parse(in);
+}
+
+double to_ns(double value, const std::string& unit) {
+  if (unit == "us") return value * 1e3;
+  if (unit == "ms") return value * 1e6;
+  if (unit == "s") return value * 1e9;
+  return value;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"bench_report: scripts/bench's figures as one JSON object and a table"};
+  std::string cycle_file, latency_file, daemon_file, machine, out_file;
+  app.add_option("--cycle", cycle_file, "cycle_bench --benchmark_out JSON")->required();
+  app.add_option("--latency", latency_file, "latency_vs_cyclictest output")->required();
+  app.add_option("--daemon", daemon_file, "key=value lines of the daemon run")->required();
+  app.add_option("--machine", machine, "Where this ran");
+  app.add_option("--out", out_file, "Write the JSON here");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    nlohmann::json r;
+    r["machine"] = machine;
+    // Medians of Google Benchmark's repetitions, as "BM_Name/arg_median".
+    std::map<std::string, nlohmann::json> median;
+    for (const auto& b : read_json(cycle_file)["benchmarks"])
+      if (b.value("aggregate_name", "") == "median") median[b["run_name"].get<std::string>()] = b;
+    auto ns = [&](const std::string& name) {
+      const auto& b = median.at(name);
+      return to_ns(b["real_time"].get<double>(), b["time_unit"].get<std::string>());
+    };
+    r["codec_frame_set_2car_ns"] = ns("BM_CodecFrameSet/2");
+    r["codec_frame_set_8car_ns"] = ns("BM_CodecFrameSet/8");
+    r["control_step_2car_ns"] = ns("BM_ControlStep/2");
+    r["control_step_8car_ns"] = ns("BM_ControlStep/8");
+    for (int cars : {1, 2, 4, 8}) r["cycle_" + std::to_string(cars) + "car_ns"] = ns("BM_GatewayCycle/" + std::to_string(cars));
+    // Linear in cars: the cost per added car from 4 to 8 against that from 1 to 4.
+    const double per_car_low = (r["cycle_4car_ns"].get<double>() - r["cycle_1car_ns"].get<double>()) / 3;
+    const double per_car_high = (r["cycle_8car_ns"].get<double>() - r["cycle_4car_ns"].get<double>()) / 4;
+    r["cycle_ns_per_added_car"] = per_car_high;
+    r["cycle_linearity"] = per_car_low > 0 ? per_car_high / per_car_low : 0.0;
+    const auto& matrix = median.at("BM_PaperMatrix/iterations:3");
+    r["matrix_wall_s"] = to_ns(matrix["real_time"].get<double>(), matrix["time_unit"].get<std::string>()) * 1e-9;
+    r["sim_realtime_factor"] = matrix["simulated_s_per_s"].get<double>();
+
+    const auto latency = read_json(latency_file);
+    for (const char* who : {"ours", "cyclictest"})
+      for (const char* k : {"p50_us", "p99_us", "max_us", "cycles"}) r[std::string("latency_") + who + "_" + k] = latency[who][k];
+    r["latency_period_us"] = latency["period_us"];
+    r["latency_p99_ratio"] = latency["p99_ratio"];
+
+    std::ifstream daemon(daemon_file);
+    std::string line;
+    while (std::getline(daemon, line)) {
+      const auto eq = line.find('=');
+      if (eq != std::string::npos) r["daemon_" + line.substr(0, eq)] = std::stod(line.substr(eq + 1));
+    }
+    if (r.contains("daemon_allocations") && r.contains("daemon_periods") && r["daemon_periods"].get<double>() > 0)
+      r["daemon_allocations_per_cycle"] = r["daemon_allocations"].get<double>() / r["daemon_periods"].get<double>();
+
+    if (!out_file.empty()) std::ofstream(out_file) << r.dump(2) << "\n";
+    std::printf("| figure | value | goal |\n|---|---|---|\n");
+    auto row = [&](const char* what, const std::string& key, const char* unit, const char* goal, double scale = 1) {
+      if (!r.contains(key)) return;
+      std::printf("| %s | %.3g %s | %s |\n", what, r[key].get<double>() * scale, unit, goal);
+    };
+    row("codec, one period's frames, 2 cars", "codec_frame_set_2car_ns", "µs", "", 1e-3);
+    row("codec, one period's frames, 8 cars", "codec_frame_set_8car_ns", "µs", "", 1e-3);
+    row("control step, 2 cars", "control_step_2car_ns", "µs", "", 1e-3);
+    row("control step, 8 cars", "control_step_8car_ns", "µs", "", 1e-3);
+    for (int cars : {1, 2, 4, 8})
+      row(("whole cycle, " + std::to_string(cars) + " car(s)").c_str(), "cycle_" + std::to_string(cars) + "car_ns", "µs",
+          cars == 8 ? "≤ 5 µs" : "", 1e-3);
+    row("cycle cost per added car (4→8) over (1→4)", "cycle_linearity", "", "≈ 1 (linear)");
+    row("wakeup latency p50, ours", "latency_ours_p50_us", "µs", "");
+    row("wakeup latency p50, cyclictest", "latency_cyclictest_p50_us", "µs", "");
+    row("wakeup latency p99, ours", "latency_ours_p99_us", "µs", "");
+    row("wakeup latency p99, cyclictest", "latency_cyclictest_p99_us", "µs", "");
+    row("wakeup latency max, ours", "latency_ours_max_us", "µs", "");
+    row("wakeup latency max, cyclictest", "latency_cyclictest_max_us", "µs", "");
+    row("p99 ours / cyclictest", "latency_p99_ratio", "", "≤ 1.2");
+    row("brake-sim, simulated seconds per wall second", "sim_realtime_factor", "", "≥ 10,000");
+    row("brake-sim, whole paper matrix", "matrix_wall_s", "s", "< 2 s");
+    row("daemon peak RSS after start-up", "daemon_hwm_kib", "MiB", "≤ 16 MiB", 1.0 / 1024);
+    row("daemon heap allocations per cycle", "daemon_allocations_per_cycle", "", "0");
+    std::printf("\nmachine: %s\n", machine.c_str());
+  } catch (const std::exception& e) {
+    std::cerr << "bench_report: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

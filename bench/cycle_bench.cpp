@@ -1,0 +1,118 @@
+// The cost of one control period, against train size: the frame set through
+// the codec, the control step alone, the whole cycle as brake-gatewayd runs
+// it, and brake-sim's throughput on the paper's matrix.
+#include <benchmark/benchmark.h>
+
+#include <array>
+#include <vector>
+
+#include "brake/gateway/gateway.hpp"
+#include "brake/plant/lockstep.hpp"
+#include "brake/plant/train_bus.hpp"
+#include "brake/proto/codec.hpp"
+#include "paper_figures.hpp"
+#include "report.hpp"
+#include "trains.hpp"
+
+namespace bc = brake::control;
+namespace bp = brake::proto;
+namespace bpl = brake::plant;
+
+namespace {
+
+constexpr double kPeriod = 0.010;
+
+// One period's frames of a braking train, for each of the 16 counter values,
+// so that replaying them in order passes the E2E checks.
+struct FrameSets {
+  bc::Config config;
+  bpl::Scenario scenario;
+  std::vector<std::vector<bp::Frame>> inputs;  // train -> gateway
+  std::vector<std::vector<bp::Frame>> outputs;  // gateway -> train
+
+  explicit FrameSets(std::size_t cars) : config(brake::bench::train_of(cars)) {
+    bpl::TrainModel model(config.train, scenario);
+    bpl::TrainBus bus(config.train, scenario);
+    brake::gateway::Gateway gateway(config, {});
+    for (int k = 0; k < bp::kCounterModulo; ++k) {
+      const auto in = bus.frames(model, true);
+      inputs.emplace_back(in.begin(), in.end());
+      for (const auto& f : in) gateway.receive(f, k * kPeriod);
+      const auto out = gateway.step(k * kPeriod);
+      outputs.emplace_back(out.begin(), out.end());
+      for (int s = 0; s < 10; ++s) model.step(bus.targets(k * kPeriod));
+    }
+  }
+};
+
+void BM_CodecFrameSet(benchmark::State& state) {
+  const FrameSets sets(static_cast<std::size_t>(state.range(0)));
+  std::size_t frames = 0;
+  for (auto _ : state) {
+    // Decode every frame of the period and encode it again from its values.
+    for (const auto* set : {&sets.inputs[0], &sets.outputs[0]}) {
+      for (const auto& f : *set) {
+        bp::Decoded d;
+        benchmark::DoNotOptimize(bp::unpack(f, d));
+        bp::Frame again;
+        benchmark::DoNotOptimize(
+            bp::pack(*d.message, d.instance, d.counter, {d.values.data(), d.message->signals.size()}, again));
+        ++frames;
+      }
+    }
+  }
+  state.counters["frames"] = static_cast<double>(sets.inputs[0].size() + sets.outputs[0].size());
+  benchmark::DoNotOptimize(frames);
+}
+
+void BM_ControlStep(benchmark::State& state) {
+  const auto config = brake::bench::train_of(static_cast<std::size_t>(state.range(0)));
+  bpl::Scenario scenario;
+  bpl::TrainModel model(config.train, scenario);
+  bpl::TrainBus bus(config.train, scenario);
+  brake::gateway::InputImage image(config.train, {});
+  for (const auto& f : bus.frames(model, true)) image.receive(f, 0);
+  const bc::Inputs inputs = image.snapshot(0);
+  bc::Controller controller(config);
+  for (auto _ : state) benchmark::DoNotOptimize(controller.step(inputs));
+}
+
+// What brake-gatewayd does every period once the frames are read: receive
+// (decode, E2E, plausibility) all inputs, staleness, the control step, and
+// encode all outputs.
+void BM_GatewayCycle(benchmark::State& state) {
+  const FrameSets sets(static_cast<std::size_t>(state.range(0)));
+  brake::gateway::Gateway gateway(sets.config, {});
+  double now = 0;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    for (const auto& f : sets.inputs[k]) gateway.receive(f, now);
+    benchmark::DoNotOptimize(gateway.step(now).data());
+    k = (k + 1) % sets.inputs.size();
+    now += kPeriod;
+  }
+  if (gateway.inputs().rejections().total() != 0) state.SkipWithError("inputs were rejected: the cycle is not the real one");
+}
+
+// brake-sim --all: both modes of every paper scenario, in lockstep.
+void BM_PaperMatrix(benchmark::State& state) {
+  std::vector<bpl::Scenario> scenarios;
+  for (const auto name : bpl::kPaperMatrix)
+    scenarios.push_back(bpl::find_scenario(std::string(name), bpl::default_scenario_dir()));
+  const auto config = bc::paper_test_train();
+  double simulated_s = 0;
+  for (auto _ : state) {
+    for (const auto& s : scenarios)
+      for (auto mode : {bc::Mode::decel, bc::Mode::nominal})
+        simulated_s += bpl::run_lockstep(s, mode, config).metrics.stop_time_s;
+  }
+  state.counters["simulated_s_per_s"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
+}
+
+}  // namespace
+
+BENCHMARK(BM_CodecFrameSet)->Arg(2)->Arg(8);
+BENCHMARK(BM_ControlStep)->Arg(2)->Arg(8);
+BENCHMARK(BM_GatewayCycle)->Arg(1)->Arg(2)->Arg(4)->Arg(8);
+BENCHMARK(BM_PaperMatrix)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_MAIN();
