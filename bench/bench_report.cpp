@@ -41,7 +41,8 @@ int main(int argc, char** argv) {
     r["machine"] = machine;
     // Medians of Google Benchmark's repetitions, as "BM_Name/arg_median".
     std::map<std::string, nlohmann::json> median;
-    for (const auto& b : read_json(cycle_file)["benchmarks"])
+    const auto cycle = read_json(cycle_file);
+    for (const auto& b : cycle["benchmarks"])
       if (b.value("aggregate_name", "") == "median") median[b["run_name"].get<std::string>()] = b;
     auto ns = [&](const std::string& name) {
       const auto& b = median.at(name);
@@ -80,7 +81,7 @@ int main(int argc, char** argv) {
     std::printf("| figure | value | goal |\n|---|---|---|\n");
     auto row = [&](const char* what, const std::string& key, const char* unit, const char* goal, double scale = 1) {
       if (!r.contains(key)) return;
-      std::printf("| %s | %.3g %s | %s |\n", what, r[key].get<double>() * scale, unit, goal);
+      std::printf("| %s | %.4g %s | %s |\n", what, r[key].get<double>() * scale, unit, goal);
     };
     row("codec, one period's frames, 2 cars", "codec_frame_set_2car_ns", "µs", "", 1e-3);
     row("codec, one period's frames, 8 cars", "codec_frame_set_8car_ns", "µs", "", 1e-3);
