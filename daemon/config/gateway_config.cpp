@@ -14,7 +14,7 @@ const std::vector<std::string>& known_keys() {
       "realtime.priority", "realtime.cpu", "realtime.lock_memory",
       "timeouts.command_ms", "timeouts.feedback_ms", "timeouts.ed_ms",
       "control.mode", "control.period_ms", "control.lambda_per_s", "control.delay_s", "control.dead_zone_mps2",
-      "control.beta_limit_mps2", "control.slide_hold_s", "control.ride_through_s", "control.pi_kp", "control.pi_ki", "control.pi_limit_mps2",
+      "control.beta_limit_mps2", "control.slide_rule", "control.slide_hold_s", "control.slide_slip_mps", "control.slide_slip_ratio", "control.ride_through_s", "control.pi_kp", "control.pi_ki", "control.pi_limit_mps2",
       "control.measured_decel_tau_s", "control.reference_decel_limit_mps2", "control.reference_accel_limit_mps2",
       "train.cars[].motor", "train.cars[].tare_mass_kg", "train.cars[].aw3_payload_kg",
       "train.cars[].rotating_mass_factor",
@@ -75,7 +75,11 @@ GatewayConfig parse_gateway_config(std::string_view toml_text, const std::string
   k.delay_s = num("control.delay_s", k.delay_s);
   k.dead_zone_mps2 = num("control.dead_zone_mps2", k.dead_zone_mps2);
   k.beta_limit_mps2 = num("control.beta_limit_mps2", k.beta_limit_mps2);
+  constexpr control::SlideRule kSlideRules[] = {control::SlideRule::hold, control::SlideRule::rise_or_hold};
+  k.slide_rule = kSlideRules[r.choice("control.slide_rule", 0, {"hold", "rise_or_hold"})];
   k.slide_hold_s = num("control.slide_hold_s", k.slide_hold_s);
+  k.slide_slip_mps = num("control.slide_slip_mps", k.slide_slip_mps);
+  k.slide_slip_ratio = num("control.slide_slip_ratio", k.slide_slip_ratio);
   k.ride_through_s = num("control.ride_through_s", k.ride_through_s);
   k.pi_kp = num("control.pi_kp", k.pi_kp);
   k.pi_ki = num("control.pi_ki", k.pi_ki);

@@ -131,8 +131,13 @@ double Controller::disturbance_correction(bool braking, bool usable, bool slidin
     beta_final_ = 0;
     return 0;
   }
-  // The reference is the value applied last: a slide can never make the controller add force.
-  const double saturated = sliding ? std::max(beta_hat_, beta_final_) : beta_hat_;
+  // Paper 4.2: while an axle slides beta_hat_final may not fall (the controller
+  // may not add force). By default it holds as well: the WSP's dump cycles
+  // swing the estimate by +-0.8 m/s^2, and letting it rise turns the rule into
+  // a peak hold that takes braking away for the whole slide (README).
+  double saturated = beta_hat_;
+  if (sliding)
+    saturated = k.slide_rule == SlideRule::rise_or_hold ? std::max(beta_hat_, beta_final_) : beta_final_;
   if (std::abs(saturated - beta_final_) > k.dead_zone_mps2) beta_final_ = saturated;
   beta_final_ = std::clamp(beta_final_, -k.beta_limit_mps2, k.beta_limit_mps2);
   return beta_final_;
@@ -252,11 +257,16 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
       sliding = sliding || bogie.sliding[a];
     }
   }
-  // WSP flags blink between dump cycles: a slide counts until slide_hold_s after the last flag.
-  since_slide_s_ = sliding ? 0.0 : since_slide_s_ + dt_;
-  sliding = since_slide_s_ < k.slide_hold_s;
   const bool speed_ok = reference_.update(std::span(axles.data(), n_axles), dt_) && !s.faults.speed_stale;
   const double speed = reference_.speed_mps();
+  // The EBCU judges the sliding degree of every axle itself (paper 4.2), not
+  // only from the WSP flags: an axle well below the reference slides before
+  // its WSP unit starts dumping, and then beta_hat must already not fall.
+  for (std::size_t a = 0; a < n_axles; ++a)
+    sliding = sliding || speed - axles[a].speed_mps > k.slide_slip_mps + k.slide_slip_ratio * speed;
+  // WSP flags blink between dump cycles: a slide counts until slide_hold_s after the last one.
+  since_slide_s_ = sliding ? 0.0 : since_slide_s_ + dt_;
+  sliding = since_slide_s_ < k.slide_hold_s;
 
   const Masses m = masses(in, s.faults);
   bool pressures_ok = true, ed_ok = true;

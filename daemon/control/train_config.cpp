@@ -88,6 +88,8 @@ std::vector<std::string> validate(const Config& config) {
   require(k.pi_kp >= 0 && k.pi_ki >= 0, "control.pi_kp", "PI gains non-negative");
   require(k.pi_limit_mps2 > 0 && k.pi_limit_mps2 <= 2, "control.pi_limit_mps2", "in (0, 2] m/s^2");
   require(k.slide_hold_s >= 0 && k.slide_hold_s < 10, "control.slide_hold_s", "0 to 10 s");
+  require(k.slide_slip_mps > 0 && k.slide_slip_mps < 5, "control.slide_slip_mps", "in (0, 5) m/s");
+  require(k.slide_slip_ratio >= 0 && k.slide_slip_ratio < 0.5, "control.slide_slip_ratio", "0 to 0.5");
   require(k.ride_through_s >= 0 && k.ride_through_s <= 5, "control.ride_through_s", "0 to 5 s");
   require(k.measured_decel_tau_s > 0, "control.measured_decel_tau_s", "positive");
   require(k.reference_decel_limit_mps2 > t.emergency_decel_mps2, "control.reference_decel_limit_mps2",

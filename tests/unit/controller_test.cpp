@@ -203,6 +203,47 @@ TEST(Controller, WhileSlidingBetaMayRiseOrHoldButNeverFall) {
   EXPECT_LT(controller.outputs().status.beta_hat_final, before - 0.1);
 }
 
+// The estimate swings with WSP dump cycles; by default it holds through a
+// slide, and only the paper's literal rule lets it rise.
+TEST(Controller, WhileSlidingBetaHoldsByDefaultAndRisesOnlyUnderThePapersLiteralRule) {
+  for (auto rule : {bc::SlideRule::hold, bc::SlideRule::rise_or_hold}) {
+    PointMassLoop loop;
+    loop.config.control.slide_rule = rule;
+    loop.true_friction_motor = loop.true_friction_trailer = 0.45;
+    bc::Controller controller(loop.config);
+    while (loop.time < 7) loop.advance(controller.step(loop.inputs()));
+    const double before = controller.outputs().status.beta_hat_final;
+    ASSERT_GT(before, 0.1);
+    loop.sliding = true;
+    loop.true_friction_motor = loop.true_friction_trailer = 0.6;  // the estimate rises during the slide
+    double highest = before;
+    while (loop.time < 11) {
+      loop.advance(controller.step(loop.inputs()));
+      highest = std::max(highest, controller.outputs().status.beta_hat_final);
+    }
+    if (rule == bc::SlideRule::hold) EXPECT_DOUBLE_EQ(highest, before);
+    else EXPECT_GT(highest, before + 0.1);
+  }
+}
+
+// An axle far below the reference slides before its WSP unit flags it.
+TEST(Controller, AnAxleWellBelowTheReferenceCountsAsSlidingWithoutItsFlag) {
+  PointMassLoop loop;
+  loop.true_friction_motor = loop.true_friction_trailer = 0.5;
+  bc::Controller controller(loop.config);
+  while (loop.time < 7) loop.advance(controller.step(loop.inputs()));
+  const double before = controller.outputs().status.beta_hat_final;
+  ASSERT_GT(before, 0.2);
+  loop.true_friction_motor = loop.true_friction_trailer = 0.25;  // beta_hat falls...
+  while (loop.time < 10) {
+    auto in = loop.inputs();
+    in.bogies[3].axle_speed_mps[1] = loop.speed - 1.5;  // ...but an unflagged axle is 1.5 m/s slow
+    const auto& out = controller.step(in);
+    ASSERT_GE(out.status.beta_hat_final, before) << loop.time;
+    loop.advance(out);
+  }
+}
+
 TEST(Controller, DeadZoneHoldsSmallChangesButNotTheirAccumulation) {
   PointMassLoop loop;
   bc::Controller controller(loop.config);

@@ -17,6 +17,9 @@ inline constexpr std::size_t kMaxBogies = kMaxCars * kBogiesPerCar;
 inline constexpr double kGravity = 9.80665;
 
 enum class Mode : unsigned char { nominal, decel, pi };
+// What beta_hat_final may do while an axle slides: hold (default), or rise
+// and hold as the paper words it (section 4.2).
+enum class SlideRule : unsigned char { hold, rise_or_hold };
 
 struct CarConfig {
   bool motor = false;
@@ -68,7 +71,10 @@ struct ControlConfig {
   double delay_s = 4.0;             // beta_hat applied only from 4 s after brake initiation
   double dead_zone_mps2 = 0.05;     // c0
   double beta_limit_mps2 = 1.0;     // |beta_hat_final| bound: a failed sensor cannot ask for unlimited force
+  SlideRule slide_rule = SlideRule::hold;
   double slide_hold_s = 1.0;        // a slide flag counts this long after it clears (anti-skid rule)
+  double slide_slip_mps = 0.3;      // an axle this much (plus slide_slip_ratio of the speed) below the
+  double slide_slip_ratio = 0.02;   //   reference slides, whether or not its WSP unit flags it yet
   double ride_through_s = 0.5;      // unusable feedback shorter than this keeps beta_hat (a late frame is not a new brake)
   // The PI deceleration-feedback reference (Nankyo et al., the paper's [6-8]).
   double pi_kp = 0.5;
