@@ -52,3 +52,8 @@ target_compile_definitions(fault_injection_vcan_tests PRIVATE
   BRAKE_SIM="$<TARGET_FILE:brake-sim>" BRAKECTL="$<TARGET_FILE:brakectl>")
 add_dependencies(fault_injection_vcan_tests brake-gatewayd brake-plant)
 add_vcan_test(NAME fault_injection_vcan COMMAND $<TARGET_FILE:fault_injection_vcan_tests> TIMEOUT 600)
+
+# brakectl's command line (label unit).
+add_test(NAME brakectl_cli COMMAND ${PROJECT_SOURCE_DIR}/tests/proto/brakectl_test.sh $<TARGET_FILE:brakectl>
+                                   ${PROJECT_SOURCE_DIR})
+set_tests_properties(brakectl_cli PROPERTIES LABELS unit)

@@ -87,6 +87,8 @@ void TrainBus::receive(const proto::Frame& frame, double now_s) noexcept {
   targets_.pressure_pa[bp::bogie_instance(car, 0)] = d.values[s::bogie1_target_pressure];
   targets_.pressure_pa[bp::bogie_instance(car, 1)] = d.values[s::bogie2_target_pressure];
   targets_.ed_request_n[car] = d.values[s::ed_force_request];
+  for (auto signal : {s::bogie1_target_pressure, s::bogie2_target_pressure})
+    over_limit_ += d.values[signal] > train_->max_cylinder_pressure_pa;
 }
 
 Targets TrainBus::targets(double now_s) const noexcept {

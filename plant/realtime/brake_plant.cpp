@@ -67,6 +67,7 @@ class PlantRun {
   }
   std::uint64_t missed_periods() const { return missed_; }
   std::uint64_t stale_periods() const { return stale_periods_; }
+  std::uint64_t targets_over_limit() const { return bus_.targets_over_limit(); }
 
  private:
   void period(const rt::Tick& tick) {
@@ -170,6 +171,8 @@ int main(int argc, char** argv) {
     if (run.missed_periods()) std::cerr << "brake-plant: " << run.missed_periods() << " periods ran late\n";
     if (run.stale_periods())
       std::cerr << "brake-plant: " << run.stale_periods() << " periods braked on local backup (targets stale)\n";
+    if (run.targets_over_limit())
+      std::cerr << "brake-plant: " << run.targets_over_limit() << " target pressures above the maximum\n";
     if (json) std::cout << bpl::metrics_json(scenario.name, mode, run.metrics()).dump() << "\n";
     else std::cout << bpl::metrics_line(scenario.name, mode, run.metrics()) << "\n";
     return run.metrics().stopped ? 0 : 3;

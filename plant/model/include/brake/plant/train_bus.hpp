@@ -38,6 +38,8 @@ class TrainBus {
   Targets targets(double now_s) const noexcept;
 
   std::uint64_t rejected_frames() const noexcept { return rejected_; }
+  // Accepted targets above the train's maximum cylinder pressure: a bogie unit clamps them; there should be none.
+  std::uint64_t targets_over_limit() const noexcept { return over_limit_; }
   const GatewayView& gateway() const noexcept { return gateway_; }
 
  private:
@@ -50,6 +52,7 @@ class TrainBus {
   std::array<double, kMaxCars> target_time_s_{};
   Targets targets_{};
   std::uint64_t rejected_ = 0;
+  std::uint64_t over_limit_ = 0;
   GatewayView gateway_;
   std::array<proto::Frame, kMaxFrames> frames_{};
 };
