@@ -21,8 +21,9 @@ for (const line of fs.readFileSync(process.argv[3], 'utf8').split('\n')) {
   for (const [name, s] of Object.entries(f.signals)) {
     const b = bound.boundSignals.get(name);
     if (!b) fail(`${f.message}.${name} not decoded by candied`);
-    if (Math.abs(b.physValue - s.value) > 1e-6 * Math.max(1, Math.abs(s.value)))
-      fail(`${f.message}.${name}: candied ${b.physValue} != brakectl ${s.value}`);
+    // .value is candied's scaled number (.physValue is a string with the unit).
+    if (typeof b.value !== 'number' || !(Math.abs(b.value - s.value) <= 1e-6 * Math.max(1, Math.abs(s.value))))
+      fail(`${f.message}.${name}: candied ${b.value} != brakectl ${s.value}`);
     if ((data.messages.get(f.message).signals.get(name).unit || '') !== s.unit) fail(`${f.message}.${name}: unit`);
     ++checked;
   }
