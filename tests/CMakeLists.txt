@@ -25,33 +25,27 @@ add_executable(socketcan_vcan_tests vcan/socketcan_test.cpp)
 target_link_libraries(socketcan_vcan_tests PRIVATE brake_socketcan brake_warnings GTest::gtest_main)
 add_vcan_test(NAME socketcan_vcan COMMAND $<TARGET_FILE:socketcan_vcan_tests>)
 
-# The product on vcan: brake-gatewayd + brake-plant closing the loop, faults, sd_notify.
-add_executable(system_vcan_tests vcan/system_test.cpp)
-target_link_libraries(system_vcan_tests PRIVATE brake_socketcan brake_proto brake_warnings
-                      nlohmann_json::nlohmann_json GTest::gtest_main)
-target_compile_definitions(system_vcan_tests PRIVATE
-  BRAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  BRAKE_GATEWAYD="$<TARGET_FILE:brake-gatewayd>" BRAKE_PLANT="$<TARGET_FILE:brake-plant>"
-  BRAKE_SIM="$<TARGET_FILE:brake-sim>" BRAKECTL="$<TARGET_FILE:brakectl>")
-add_dependencies(system_vcan_tests brake-gatewayd brake-plant brake-sim brakectl)
-add_vcan_test(NAME system_vcan COMMAND $<TARGET_FILE:system_vcan_tests> TIMEOUT 600)
+# The product on vcan (label vcan): brake-gatewayd + brake-plant closing the
+# loop, faults, sd_notify; and faults injected into the running pair.
+function(add_system_vcan_test name source)
+  add_executable(${name}_tests ${source})
+  target_link_libraries(${name}_tests PRIVATE brake_socketcan brake_proto brake_warnings
+                        nlohmann_json::nlohmann_json GTest::gtest_main)
+  target_compile_definitions(${name}_tests PRIVATE
+    BRAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    BRAKE_GATEWAYD="$<TARGET_FILE:brake-gatewayd>" BRAKE_PLANT="$<TARGET_FILE:brake-plant>"
+    BRAKE_SIM="$<TARGET_FILE:brake-sim>" BRAKECTL="$<TARGET_FILE:brakectl>")
+  add_dependencies(${name}_tests brake-gatewayd brake-plant brake-sim brakectl)
+  add_vcan_test(NAME ${name} COMMAND $<TARGET_FILE:${name}_tests> TIMEOUT 600)
+endfunction()
+add_system_vcan_test(system_vcan vcan/system_test.cpp)
+add_system_vcan_test(fault_injection_vcan vcan/fault_injection_test.cpp)
 
 # The systemd unit and the DEB package (label packaging).
 add_test(NAME systemd_unit_and_package
          COMMAND ${PROJECT_SOURCE_DIR}/tests/systemd/unit_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
                  $<TARGET_FILE:brake-gatewayd>)
 set_tests_properties(systemd_unit_and_package PROPERTIES LABELS packaging TIMEOUT 300 RESOURCE_LOCK package)
-
-# Faults injected into the running daemon and plant (label vcan).
-add_executable(fault_injection_vcan_tests vcan/fault_injection_test.cpp)
-target_link_libraries(fault_injection_vcan_tests PRIVATE brake_socketcan brake_proto brake_warnings
-                      nlohmann_json::nlohmann_json GTest::gtest_main)
-target_compile_definitions(fault_injection_vcan_tests PRIVATE
-  BRAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  BRAKE_GATEWAYD="$<TARGET_FILE:brake-gatewayd>" BRAKE_PLANT="$<TARGET_FILE:brake-plant>"
-  BRAKE_SIM="$<TARGET_FILE:brake-sim>" BRAKECTL="$<TARGET_FILE:brakectl>")
-add_dependencies(fault_injection_vcan_tests brake-gatewayd brake-plant)
-add_vcan_test(NAME fault_injection_vcan COMMAND $<TARGET_FILE:fault_injection_vcan_tests> TIMEOUT 600)
 
 # brakectl's command line (label unit).
 add_test(NAME brakectl_cli COMMAND ${PROJECT_SOURCE_DIR}/tests/proto/brakectl_test.sh $<TARGET_FILE:brakectl>

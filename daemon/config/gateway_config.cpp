@@ -71,22 +71,24 @@ GatewayConfig parse_gateway_config(std::string_view toml_text, const std::string
 
   // Ranges here only keep values finite and sane; control::validate() below has the engineering limits.
   auto num = [&](const std::string& key, double fallback) { return r.number(key, fallback, -1e9, 1e9); };
-  k.lambda_per_s = num("control.lambda_per_s", k.lambda_per_s);
-  k.delay_s = num("control.delay_s", k.delay_s);
-  k.dead_zone_mps2 = num("control.dead_zone_mps2", k.dead_zone_mps2);
-  k.beta_limit_mps2 = num("control.beta_limit_mps2", k.beta_limit_mps2);
+  const std::pair<const char*, double*> control_numbers[] = {
+      {"control.lambda_per_s", &k.lambda_per_s},
+      {"control.delay_s", &k.delay_s},
+      {"control.dead_zone_mps2", &k.dead_zone_mps2},
+      {"control.beta_limit_mps2", &k.beta_limit_mps2},
+      {"control.slide_hold_s", &k.slide_hold_s},
+      {"control.slide_slip_mps", &k.slide_slip_mps},
+      {"control.slide_slip_ratio", &k.slide_slip_ratio},
+      {"control.ride_through_s", &k.ride_through_s},
+      {"control.pi_kp", &k.pi_kp},
+      {"control.pi_ki", &k.pi_ki},
+      {"control.pi_limit_mps2", &k.pi_limit_mps2},
+      {"control.measured_decel_tau_s", &k.measured_decel_tau_s},
+      {"control.reference_decel_limit_mps2", &k.reference_decel_limit_mps2},
+      {"control.reference_accel_limit_mps2", &k.reference_accel_limit_mps2}};
+  for (const auto& [key, value] : control_numbers) *value = num(key, *value);
   constexpr control::SlideRule kSlideRules[] = {control::SlideRule::hold, control::SlideRule::rise_or_hold};
   k.slide_rule = kSlideRules[r.choice("control.slide_rule", 0, {"hold", "rise_or_hold"})];
-  k.slide_hold_s = num("control.slide_hold_s", k.slide_hold_s);
-  k.slide_slip_mps = num("control.slide_slip_mps", k.slide_slip_mps);
-  k.slide_slip_ratio = num("control.slide_slip_ratio", k.slide_slip_ratio);
-  k.ride_through_s = num("control.ride_through_s", k.ride_through_s);
-  k.pi_kp = num("control.pi_kp", k.pi_kp);
-  k.pi_ki = num("control.pi_ki", k.pi_ki);
-  k.pi_limit_mps2 = num("control.pi_limit_mps2", k.pi_limit_mps2);
-  k.measured_decel_tau_s = num("control.measured_decel_tau_s", k.measured_decel_tau_s);
-  k.reference_decel_limit_mps2 = num("control.reference_decel_limit_mps2", k.reference_decel_limit_mps2);
-  k.reference_accel_limit_mps2 = num("control.reference_accel_limit_mps2", k.reference_accel_limit_mps2);
 
   auto& t = g.control.train;
   if (const auto cars = r.array_size("train.cars"); cars > 0) {
@@ -95,31 +97,34 @@ GatewayConfig parse_gateway_config(std::string_view toml_text, const std::string
     for (std::size_t i = 0; i < cars; ++i) {
       const std::string car = "train.cars[" + std::to_string(i) + "].";
       if (!r.find(car + "motor")) r.fail("train.cars", "car " + std::to_string(i + 1) + " needs motor = true|false");
-      t.cars[i] = {.motor = r.boolean(car + "motor", false),
+      const bool motor = r.boolean(car + "motor", false);
+      t.cars[i] = {.motor = motor,
                    .tare_mass_kg = num(car + "tare_mass_kg", 35000),
                    .aw3_payload_kg = num(car + "aw3_payload_kg", 10000),
-                   .rotating_mass_factor = num(car + "rotating_mass_factor", t.cars[i].motor ? 0.10 : 0.06)};
+                   .rotating_mass_factor = num(car + "rotating_mass_factor", motor ? 0.10 : 0.06)};
     }
   }
   auto& b = t.brake;
   b.cylinders_per_bogie = static_cast<int>(r.integer("brake.cylinders_per_bogie", b.cylinders_per_bogie, 1, 8));
-  b.cylinder_area_m2 = num("brake.cylinder_area_m2", b.cylinder_area_m2);
-  b.spring_force_n = num("brake.spring_force_n", b.spring_force_n);
-  b.brake_ratio = num("brake.brake_ratio", b.brake_ratio);
-  b.efficiency = num("brake.efficiency", b.efficiency);
-  b.preset_friction_motor = num("brake.preset_friction_motor", b.preset_friction_motor);
-  b.preset_friction_trailer = num("brake.preset_friction_trailer", b.preset_friction_trailer);
+  const std::pair<const char*, double*> brake_numbers[] = {
+      {"brake.cylinder_area_m2", &b.cylinder_area_m2},
+      {"brake.spring_force_n", &b.spring_force_n},
+      {"brake.brake_ratio", &b.brake_ratio},
+      {"brake.efficiency", &b.efficiency},
+      {"brake.preset_friction_motor", &b.preset_friction_motor},
+      {"brake.preset_friction_trailer", &b.preset_friction_trailer},
+      {"curves.fast_decel_mps2", &t.fast_decel_mps2},
+      {"curves.emergency_decel_mps2", &t.emergency_decel_mps2},
+      {"limits.jerk_limit_mps3", &t.jerk_limit_mps3},
+      {"limits.design_adhesion", &t.design_adhesion}};
+  for (const auto& [key, value] : brake_numbers) *value = num(key, *value);
   t.load.air_spring_aw0_pa = num("load.air_spring_aw0_kpa", t.load.air_spring_aw0_pa * 1e-3) * 1e3;
   t.load.air_spring_aw3_pa = num("load.air_spring_aw3_kpa", t.load.air_spring_aw3_pa * 1e-3) * 1e3;
   t.full_service_decel = curve(r, "curves.full_service", t.full_service_decel, 1, 2.0);
   t.ed_capability_per_motor_car = curve(r, "curves.ed_capability", t.ed_capability_per_motor_car, 1e3, 400);
-  t.fast_decel_mps2 = num("curves.fast_decel_mps2", t.fast_decel_mps2);
-  t.emergency_decel_mps2 = num("curves.emergency_decel_mps2", t.emergency_decel_mps2);
   t.max_cylinder_pressure_pa = num("limits.max_cylinder_pressure_kpa", t.max_cylinder_pressure_pa * 1e-3) * 1e3;
-  t.jerk_limit_mps3 = num("limits.jerk_limit_mps3", t.jerk_limit_mps3);
   t.pressure_rate_limit_pa_per_s =
       num("limits.pressure_rate_limit_kpa_per_s", t.pressure_rate_limit_pa_per_s * 1e-3) * 1e3;
-  t.design_adhesion = num("limits.design_adhesion", t.design_adhesion);
 
   const auto errors = control::validate(g.control);
   if (!errors.empty()) {

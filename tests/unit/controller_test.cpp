@@ -87,6 +87,12 @@ Trace run(PointMassLoop& loop, bc::Mode mode) {
   return {sum / n};
 }
 
+// Brakes the loop until `until_s`; returns the beta_hat_final applied then.
+double brake_until(PointMassLoop& loop, bc::Controller& controller, double until_s) {
+  while (loop.time < until_s) loop.advance(controller.step(loop.inputs()));
+  return controller.outputs().status.beta_hat_final;
+}
+
 }  // namespace
 
 TEST(Controller, WithoutDisturbanceBothModesCommandTheSamePressures) {
@@ -183,8 +189,7 @@ TEST(Controller, WhileSlidingBetaMayRiseOrHoldButNeverFall) {
   PointMassLoop loop;
   loop.true_friction_motor = loop.true_friction_trailer = 0.5;
   bc::Controller controller(loop.config);
-  while (loop.time < 7) loop.advance(controller.step(loop.inputs()));
-  const double before = controller.outputs().status.beta_hat_final;
+  const double before = brake_until(loop, controller, 7);
   ASSERT_GT(before, 0.2);
   // An axle slides and the train brakes less than nominal: beta_hat falls...
   loop.sliding = true;
@@ -211,8 +216,7 @@ TEST(Controller, WhileSlidingBetaHoldsByDefaultAndRisesOnlyUnderThePapersLiteral
     loop.config.control.slide_rule = rule;
     loop.true_friction_motor = loop.true_friction_trailer = 0.45;
     bc::Controller controller(loop.config);
-    while (loop.time < 7) loop.advance(controller.step(loop.inputs()));
-    const double before = controller.outputs().status.beta_hat_final;
+    const double before = brake_until(loop, controller, 7);
     ASSERT_GT(before, 0.1);
     loop.sliding = true;
     loop.true_friction_motor = loop.true_friction_trailer = 0.6;  // the estimate rises during the slide
@@ -231,8 +235,7 @@ TEST(Controller, AnAxleWellBelowTheReferenceCountsAsSlidingWithoutItsFlag) {
   PointMassLoop loop;
   loop.true_friction_motor = loop.true_friction_trailer = 0.5;
   bc::Controller controller(loop.config);
-  while (loop.time < 7) loop.advance(controller.step(loop.inputs()));
-  const double before = controller.outputs().status.beta_hat_final;
+  const double before = brake_until(loop, controller, 7);
   ASSERT_GT(before, 0.2);
   loop.true_friction_motor = loop.true_friction_trailer = 0.25;  // beta_hat falls...
   while (loop.time < 10) {
@@ -303,8 +306,7 @@ TEST(Controller, ALateFrameIsRiddenThroughButALongLossRestartsTheEstimator) {
   PointMassLoop loop;
   loop.true_friction_motor = loop.true_friction_trailer = 0.5;
   bc::Controller controller(loop.config);
-  while (loop.time < 8) loop.advance(controller.step(loop.inputs()));
-  const double held = controller.outputs().status.beta_hat_final;
+  const double held = brake_until(loop, controller, 8);
   ASSERT_GT(held, 0.2);
   auto stale = [&](int periods) {
     for (int k = 0; k < periods; ++k) {

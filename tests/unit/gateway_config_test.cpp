@@ -63,6 +63,12 @@ TEST(GatewayConfig, ErrorsNameFileLineAndKey) {
   EXPECT_EQ(error_of("[control\n").rfind("gw.toml:1: ", 0), 0u);
 }
 
+TEST(GatewayConfig, ACarWithoutMassesGetsTheDefaultsOfItsKind) {
+  const auto g = bcf::parse_gateway_config("[[train.cars]]\nmotor = true\n[[train.cars]]\nmotor = false\n", "gw.toml");
+  EXPECT_DOUBLE_EQ(g.control.train.cars[0].rotating_mass_factor, 0.10);
+  EXPECT_DOUBLE_EQ(g.control.train.cars[1].rotating_mass_factor, 0.06);
+}
+
 TEST(GatewayConfig, MissingFileIsAnError) {
   EXPECT_THROW(bcf::load_gateway_config("/nonexistent/brake-gateway.toml"), bcf::ConfigError);
 }

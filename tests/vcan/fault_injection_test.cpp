@@ -66,10 +66,9 @@ class FaultInjection : public System {
  protected:
   // Daemon and plant braking from 60 km/h; returns once the brake is on.
   void start(const std::string& name) {
-    gw_.emplace(gatewayd("decel", "gatewayd-" + name));
-    std::this_thread::sleep_for(300ms);
-    train_.emplace(plant(short_scenario(), "plant-" + name));
-    std::this_thread::sleep_for(3s);
+    auto [gw, train] = start_braking(name, 3s);
+    gw_.emplace(std::move(gw));
+    train_.emplace(std::move(train));
   }
   // The plant stops the train; the daemon is stopped; every output was within limits.
   void finish(std::size_t skip_from = 0, std::size_t skip_to = 0) {

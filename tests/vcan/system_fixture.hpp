@@ -50,6 +50,20 @@ inline std::string short_scenario() {
   return file;
 }
 
+// brake-gatewayd in decel mode, then brake-plant braking from 60 km/h; returns
+// once the brake has been on for `braking`.
+struct Braking {
+  Process gateway;
+  Process train;
+};
+inline Braking start_braking(const std::string& name, std::chrono::milliseconds braking) {
+  auto gw = gatewayd("decel", "gatewayd-" + name);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  auto train = plant(short_scenario(), "plant-" + name);
+  std::this_thread::sleep_for(braking);
+  return {std::move(gw), std::move(train)};
+}
+
 struct Seen {
   double time_s;
   bp::Frame frame;
@@ -112,6 +126,20 @@ bool wait_for(const BusRecorder& bus, Predicate predicate, std::chrono::millisec
     std::this_thread::sleep_for(20ms);
   }
   return false;
+}
+
+// Counting the frames with `id` sent after `after_s`, the number of the first
+// one for which `predicate(decoded)` holds; 0 when none does.
+template <class Predicate>
+int nth_frame_until(const std::vector<Seen>& frames, double after_s, std::uint32_t id, Predicate predicate) {
+  int n = 0;
+  for (const auto& s : frames) {
+    if (s.time_s <= after_s || s.frame.id != id) continue;
+    ++n;
+    const auto d = decode(s.frame);
+    if (d && predicate(*d)) return n;
+  }
+  return 0;
 }
 
 // How many frames with this ID decode cleanly.

@@ -66,10 +66,7 @@ INSTANTIATE_TEST_SUITE_P(Modes, ClosedLoop, ::testing::Values("nominal", "decel"
 
 TEST_F(System, PlantLostDaemonReportsStaleInputsWithinThreePeriodsAndKeepsBraking) {
   BusRecorder bus;
-  auto gw = gatewayd("decel", "gatewayd-plant-lost");
-  std::this_thread::sleep_for(300ms);
-  auto train = plant(short_scenario(), "plant-lost");
-  std::this_thread::sleep_for(6s);
+  auto [gw, train] = start_braking("plant-lost", 6s);
   train.signal(SIGKILL);
   train.wait(2s);
   std::this_thread::sleep_for(500ms);
@@ -81,15 +78,10 @@ TEST_F(System, PlantLostDaemonReportsStaleInputsWithinThreePeriodsAndKeepsBrakin
   ASSERT_GT(last_input, 0);
   // Health frames after the last input: the first comes from the period that
   // still used it; stale must show by the third period after that one.
-  int health_after = 0, stale_at = 0;
-  for (const auto& s : frames) {
-    if (s.time_s <= last_input || s.frame.id != 0x501 || stale_at) continue;
-    ++health_after;
-    const auto d = decode(s.frame);
-    ASSERT_TRUE(d);
-    const auto flags = static_cast<unsigned>(d->values[bp::gateway_health::fault_flags]);
-    if ((flags & bp::fault_speed_stale) && (flags & bp::fault_pressure_stale)) stale_at = health_after;
-  }
+  const int stale_at = nth_frame_until(frames, last_input, 0x501, [](const bp::Decoded& d) {
+    const auto flags = static_cast<unsigned>(d.values[bp::gateway_health::fault_flags]);
+    return (flags & bp::fault_speed_stale) && (flags & bp::fault_pressure_stale);
+  });
   ASSERT_GT(stale_at, 0) << "stale inputs never reported";
   EXPECT_LE(stale_at - 1, 3) << "periods from the last used input to the stale report";
   // Safe outputs: nominal mode, degraded; pressures within limits; braking goes on (loss of command means brake).
@@ -119,10 +111,7 @@ TEST_F(System, PlantLostDaemonReportsStaleInputsWithinThreePeriodsAndKeepsBrakin
 
 TEST_F(System, DaemonLostBogieUnitsGoToBackupWithinThreePeriodsAndStopTheTrain) {
   BusRecorder bus;
-  auto gw = gatewayd("decel", "gatewayd-lost");
-  std::this_thread::sleep_for(300ms);
-  auto train = plant(short_scenario(), "plant-backup");
-  std::this_thread::sleep_for(6s);
+  auto [gw, train] = start_braking("daemon-lost", 6s);
   gw.signal(SIGKILL);
   gw.wait(2s);
   ASSERT_EQ(train.wait(), 0) << train.err();
@@ -134,14 +123,9 @@ TEST_F(System, DaemonLostBogieUnitsGoToBackupWithinThreePeriodsAndStopTheTrain) 
   for (const auto& s : frames)
     if (s.frame.id == 0x400) last_target = s.time_s;
   ASSERT_GT(last_target, 0);
-  int feedback_after = 0, backup_at = 0;
-  for (const auto& s : frames) {
-    if (s.time_s <= last_target || s.frame.id != 0x200 || backup_at) continue;
-    ++feedback_after;
-    const auto d = decode(s.frame);
-    ASSERT_TRUE(d);
-    if (d->values[bp::bogie_feedback::backup_active] == 1) backup_at = feedback_after;
-  }
+  const int backup_at = nth_frame_until(frames, last_target, 0x200, [](const bp::Decoded& d) {
+    return d.values[bp::bogie_feedback::backup_active] == 1;
+  });
   ASSERT_GT(backup_at, 0) << "the bogie unit never reported backup";
   EXPECT_LE(backup_at, 3) << "bogie feedback periods from the last target to backup";
 }
@@ -200,10 +184,7 @@ TEST_F(System, MalformedAndBadCrcFramesAreCountedAndChangeNoOutput) {
 
 TEST_F(System, InterfaceDownAndUpTheLoopRecoversWithoutARestart) {
   BusRecorder bus;
-  auto gw = gatewayd("decel", "gatewayd-ifdown");
-  std::this_thread::sleep_for(300ms);
-  auto train = plant(short_scenario(), "plant-ifdown");
-  std::this_thread::sleep_for(4s);
+  auto [gw, train] = start_braking("ifdown", 4s);
   run(std::string("ip link set ") + kIface + " down");
   std::this_thread::sleep_for(1s);
   run(std::string("ip link set ") + kIface + " up");
