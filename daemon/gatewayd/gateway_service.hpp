@@ -27,6 +27,8 @@ class GatewayService {
   // Counters for the last log line.
   std::uint64_t periods() const noexcept { return periods_; }
   long loop_allocations() const noexcept;
+  const gateway::HealthCounters& counters() const noexcept { return gateway_.health().counters(); }
+  std::uint64_t rejected_frames() const noexcept { return gateway_.inputs().rejections().total(); }
 
  private:
   void on_receive(const socketcan::Received& received, socketcan::ReceiveResult result);

@@ -67,8 +67,11 @@ int main(int argc, char** argv) {
     });
     service.start();
     io.run();
-    log->info("stopped after {} periods; heap allocations in the running loop: {}", service.periods(),
-              service.loop_allocations());
+    const auto& c = service.counters();
+    log->info("stopped after {} periods; heap allocations in the running loop: {}; overruns {}, rejected frames {}, "
+              "bus errors {}, bus-off {}, dropped frames {}, socket reopenings {}",
+              service.periods(), service.loop_allocations(), c.overruns, service.rejected_frames(), c.bus_errors,
+              c.bus_offs, c.tx_dropped, c.restarts);
   } catch (const std::system_error& e) {
     log->error("{}", e.what());
     return 1;

@@ -211,6 +211,40 @@ TEST_F(System, InterfaceDownAndUpTheLoopRecoversWithoutARestart) {
   EXPECT_NE(log.find("up again"), std::string::npos) << log;
 }
 
+TEST_F(System, AFullTransmitQueueDropsFramesInsteadOfBlockingTheLoop) {
+  // A plug qdisc holds every frame while blocked and drops what exceeds its
+  // 10-frame limit, so the daemon's sends fail with ENOBUFS as on a busy bus.
+  run(std::string("tc qdisc add dev ") + kIface + " root plug limit 160");
+  run(std::string("tc qdisc change dev ") + kIface + " root plug release_indefinite");
+  BusRecorder bus;
+  auto gw = gatewayd("decel", "gatewayd-enobufs");
+  std::this_thread::sleep_for(500ms);
+  run(std::string("tc qdisc change dev ") + kIface + " root plug block");
+  std::this_thread::sleep_for(1s);
+  run(std::string("tc qdisc change dev ") + kIface + " root plug release_indefinite");
+  const auto released = bus.size();
+  std::this_thread::sleep_for(1s);
+  gw.signal(SIGTERM);
+  EXPECT_EQ(gw.wait(5s), 0) << gw.err();
+  run(std::string("tc qdisc del dev ") + kIface + " root");
+  const auto frames = bus.frames();
+  std::vector<bp::Decoded> health;
+  std::size_t status_after = 0;
+  for (std::size_t i = released; i < frames.size(); ++i) {
+    if (frames[i].frame.id == 0x500) ++status_after;
+    if (frames[i].frame.id == 0x501)
+      if (const auto d = decode(frames[i].frame)) health.push_back(*d);
+  }
+  ASSERT_FALSE(health.empty());
+  // About 100 periods of 4 frames were offered while blocked, 10 frames fitted.
+  EXPECT_GT(health.back().values[bp::gateway_health::tx_dropped], 100);
+  EXPECT_TRUE(static_cast<unsigned>(health.front().values[bp::gateway_health::fault_flags]) & bp::fault_tx_dropped);
+  // The loop kept its period: no overruns, and the status frames came every 10 ms once released.
+  EXPECT_LE(health.back().values[bp::gateway_health::overruns], 2);
+  EXPECT_GE(status_after, 80u);
+  EXPECT_NE(gw.err().find("transmit queue of vcan0 full"), std::string::npos) << gw.err();
+}
+
 // ---- systemd notification ---------------------------------------------------------
 
 TEST_F(System, ReadyStatusAndWatchdogArriveOnTheNotifySocketAndStoppingOnSigterm) {
