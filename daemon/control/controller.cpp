@@ -103,7 +103,7 @@ double Controller::disturbance_correction(bool braking, bool usable, bool slidin
   if (!braking) {
     estimating_ = false;
     braking_time_s_ = 0;
-    beta_hat_ = beta_final_ = 0;
+    beta_hat_ = beta_final_ = applied_beta_ = 0;
     return 0;
   }
   // Unusable feedback: nominal for this period. A short gap (a late frame) is
@@ -113,7 +113,7 @@ double Controller::disturbance_correction(bool braking, bool usable, bool slidin
     gap_s_ += dt_;
     if (gap_s_ > k.ride_through_s) {
       estimating_ = false;
-      beta_hat_ = beta_final_ = 0;
+      beta_hat_ = beta_final_ = applied_beta_ = 0;
     }
     return 0;
   }
@@ -140,7 +140,12 @@ double Controller::disturbance_correction(bool braking, bool usable, bool slidin
     saturated = k.slide_rule == SlideRule::rise_or_hold ? std::max(beta_hat_, beta_final_) : beta_final_;
   if (std::abs(saturated - beta_final_) > k.dead_zone_mps2) beta_final_ = saturated;
   beta_final_ = std::clamp(beta_final_, -k.beta_limit_mps2, k.beta_limit_mps2);
-  return beta_final_;
+  // Each dead-zone step reaches the cylinders as a ramp: a step moves every
+  // bogie's target past the pressure loop's hold band at once, and the valves'
+  // switching delay makes the loop overshoot (valve actions, Table 4).
+  const double step = k.beta_rate_mps3 > 0 ? k.beta_rate_mps3 * dt_ : k.beta_limit_mps2 * 2;
+  applied_beta_ = std::clamp(beta_final_, applied_beta_ - step, applied_beta_ + step);
+  return applied_beta_;
 }
 
 // The classic alternative: PI on the deceleration error, integrating only

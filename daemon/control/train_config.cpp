@@ -85,6 +85,7 @@ std::vector<std::string> validate(const Config& config) {
   require(k.delay_s >= 0 && k.delay_s < 60, "control.delay_s", "0 to 60 s");
   require(k.dead_zone_mps2 >= 0 && k.dead_zone_mps2 < 0.5, "control.dead_zone_mps2", "0 to 0.5 m/s^2");
   require(k.beta_limit_mps2 > 0 && k.beta_limit_mps2 <= 2, "control.beta_limit_mps2", "in (0, 2] m/s^2");
+  require(k.beta_rate_mps3 >= 0 && k.beta_rate_mps3 <= 10, "control.beta_rate_mps3", "0 to 10 m/s^3 (0: steps)");
   require(k.pi_kp >= 0 && k.pi_ki >= 0, "control.pi_kp", "PI gains non-negative");
   require(k.pi_limit_mps2 > 0 && k.pi_limit_mps2 <= 2, "control.pi_limit_mps2", "in (0, 2] m/s^2");
   require(k.slide_hold_s >= 0 && k.slide_hold_s < 10, "control.slide_hold_s", "0 to 10 s");

@@ -208,6 +208,22 @@ TEST(Controller, WhileSlidingBetaMayRiseOrHoldButNeverFall) {
   EXPECT_LT(controller.outputs().status.beta_hat_final, before - 0.1);
 }
 
+TEST(Controller, TheAppliedBetaFollowsItsStepsAtTheConfiguredRate) {
+  PointMassLoop loop;
+  loop.true_friction_motor = loop.true_friction_trailer = 0.5;
+  bc::Controller controller(loop.config);
+  const double per_period = loop.config.control.beta_rate_mps3 * loop.config.control.period_s;
+  double last = 0, largest_step = 0;
+  while (loop.time < 9) {
+    const auto& out = controller.step(loop.inputs());
+    largest_step = std::max(largest_step, std::abs(out.status.beta_hat_final - last));
+    last = out.status.beta_hat_final;
+    loop.advance(out);
+  }
+  EXPECT_LE(largest_step, per_period + 1e-12);
+  EXPECT_GT(last, 0.2);  // and still gets there: 0.4 m/s^2 takes 1.6 s at 0.25 m/s^3
+}
+
 // The estimate swings with WSP dump cycles; by default it holds through a
 // slide, and only the paper's literal rule lets it rise.
 TEST(Controller, WhileSlidingBetaHoldsByDefaultAndRisesOnlyUnderThePapersLiteralRule) {
@@ -249,6 +265,7 @@ TEST(Controller, AnAxleWellBelowTheReferenceCountsAsSlidingWithoutItsFlag) {
 
 TEST(Controller, DeadZoneHoldsSmallChangesButNotTheirAccumulation) {
   PointMassLoop loop;
+  loop.config.control.beta_rate_mps3 = 0;  // the paper's steps, as they come out of the dead zone
   bc::Controller controller(loop.config);
   while (loop.time < 5) loop.advance(controller.step(loop.inputs()));
   const double c0 = loop.config.control.dead_zone_mps2;

@@ -70,6 +70,7 @@ struct ControlConfig {
   double lambda_per_s = 1.0;        // estimator cut-off (not given in the paper; see README)
   double delay_s = 4.0;             // beta_hat applied only from 4 s after brake initiation
   double dead_zone_mps2 = 0.05;     // c0
+  double beta_rate_mps3 = 0.25;     // the applied beta follows beta_hat_final's steps at most this fast; 0: steps
   double beta_limit_mps2 = 1.0;     // |beta_hat_final| bound: a failed sensor cannot ask for unlimited force
   SlideRule slide_rule = SlideRule::hold;
   double slide_hold_s = 1.0;        // a slide flag counts this long after it clears (anti-skid rule)
