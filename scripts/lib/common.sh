@@ -48,5 +48,5 @@ build_sanitize() {
   CC=clang CXX=clang++ cmake -S "$project" -B "$sanitize_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBRAKE_FUZZ=ON \
     -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" >/dev/null
   cmake --build "$sanitize_dir" -j "$(nproc)" --target unit_tests scenario_tests \
-    frame_fuzz candump_fuzz config_fuzz scenario_fuzz
+    brakectl frame_fuzz candump_fuzz config_fuzz scenario_fuzz
 }
