@@ -13,7 +13,6 @@ endif()
 include(GNUInstallDirs)
 include(CTest)
 
-find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)            # Asio is header-only
 find_package(spdlog REQUIRED)
 find_package(tomlplusplus REQUIRED)

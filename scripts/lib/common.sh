@@ -9,7 +9,7 @@ build_dir=${BUILD_DIR:-$project/build}
 # can-utils, cpio) and the tools the tests drive (iproute2, systemd-analyze).
 brake_packages=(
   build-essential cmake pkg-config git
-  libeigen3-dev libboost-dev libspdlog-dev libfmt-dev libgtest-dev libgmock-dev
+  libboost-dev libspdlog-dev libfmt-dev libgtest-dev libgmock-dev
   libsystemd-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   qemu-system-x86 busybox-static can-utils cpio iproute2 systemd
 )
