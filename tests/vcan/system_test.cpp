@@ -50,7 +50,9 @@ TEST_P(ClosedLoop, Friction05AgreesWithBrakeSimAndTheWholeCandumpDecodesWithoutE
   const double sim_max = std::abs(lockstep["max_inst_decel_diff"].get<double>());
   EXPECT_LE(can_max, sim_max + 0.03);
   EXPECT_GE(can_max, sim_max - 0.05);
-  if (mode == "decel") EXPECT_LE(can_max, 0.12);
+  if (mode == "decel") {
+    EXPECT_LE(can_max, 0.12);
+  }
   EXPECT_NEAR(can["stop_distance_m"].get<double>(), lockstep["stop_distance_m"].get<double>(),
               0.02 * lockstep["stop_distance_m"].get<double>());
   EXPECT_NEAR(can["avg_decel_diff"].get<double>(), lockstep["avg_decel_diff"].get<double>(), 0.03);
