@@ -35,10 +35,10 @@ const char* mode_name(control::Mode mode) {
   return "?";
 }
 
-// "command_stale speed_stale" into `out`; "none" without faults.
-void describe_faults(std::uint16_t flags, std::span<char> out) {
+// "command_stale speed_stale", or "none" without faults; no heap.
+std::array<char, 192> fault_text(std::uint16_t flags) {
+  std::array<char, 192> out{};
   std::size_t n = 0;
-  out[0] = '\0';
   for (const auto& bit : bp::kFaultBitNames) {
     if (!(flags & (1u << bit.value))) continue;
     const int w = std::snprintf(out.data() + n, out.size() - n, "%s%.*s", n ? " " : "",
@@ -47,6 +47,7 @@ void describe_faults(std::uint16_t flags, std::span<char> out) {
     n += static_cast<std::size_t>(w);
   }
   if (n == 0) std::snprintf(out.data(), out.size(), "none");
+  return out;
 }
 
 }  // namespace
@@ -149,8 +150,6 @@ void GatewayService::report(double now_s) {
   const auto flags = gateway_.fault_flags();
   const auto& counters = gateway_.health().counters();
   const auto& status = gateway_.outputs().status;
-  std::array<char, 192> faults{};
-  describe_faults(flags, faults);
 
   // Onsets are remembered, so a fault that comes and goes between two log
   // lines the limit lets through is still reported.
@@ -162,12 +161,13 @@ void GatewayService::report(double now_s) {
   }
   unsigned long held = 0;
   if ((flags != logged_flags_ || risen_since_log_) && fault_log_.allow(now_s, held)) {
-    if (flags) log_.warn("faults: {} (mode {}{})", faults.data(), mode_name(status.mode), status.degraded ? ", degraded" : "");
+    if (flags)
+      log_.warn("faults: {} (mode {}{})", fault_text(flags).data(), mode_name(status.mode),
+                status.degraded ? ", degraded" : "");
     else log_.info("faults cleared (mode {})", mode_name(status.mode));
     if (const auto gone = static_cast<std::uint16_t>(risen_since_log_ & ~flags)) {
-      std::array<char, 192> text{};
-      describe_faults(gone, text);
-      log_.warn("faults that came and went since the last report: {} ({} onsets)", text.data(), onsets_since_log_);
+      log_.warn("faults that came and went since the last report: {} ({} onsets)", fault_text(gone).data(),
+                onsets_since_log_);
     }
     logged_flags_ = flags;
     risen_since_log_ = 0;
@@ -186,7 +186,7 @@ void GatewayService::report(double now_s) {
     last_status_s_ = now_s;
     std::snprintf(status_text_.data(), status_text_.size(),
                   "mode=%s%s faults=%s rejected=%" PRIu64 " overruns=%" PRIu64 " bus_errors=%" PRIu64,
-                  mode_name(status.mode), status.degraded ? "(degraded)" : "", faults.data(), rejected.total(),
+                  mode_name(status.mode), status.degraded ? "(degraded)" : "", fault_text(flags).data(), rejected.total(),
                   counters.overruns, counters.bus_errors);
     if (ready_) notifier_.status(status_text_.data());
   }
