@@ -36,13 +36,17 @@ const control::Curve& ed_physical_limit() {
 TrainModel::TrainModel(const control::TrainConfig& train, const Scenario& scenario)
     : train_(train), scenario_(scenario), noise_(scenario.seed), ed_lag_gain_(1 - std::exp(-kStep / kEdTauS)) {
   speed_ = scenario.initial_speed_mps;
+  constexpr double kAxlesPerCar = kBogiesPerCar * kAxlesPerBogie;
   for (std::size_t c = 0; c < train_.car_count; ++c) {
     const auto& car = train_.cars[c];
-    car_mass_kg_[c] = car.tare_mass_kg + scenario.load_fraction * car.aw3_payload_kg;
-    mass_static_kg_ += car_mass_kg_[c];
-    mass_equivalent_kg_ += car_mass_kg_[c] * (1 + car.rotating_mass_factor);
+    const double mass_kg = car.tare_mass_kg + scenario.load_fraction * car.aw3_payload_kg;
+    mass_static_kg_ += mass_kg;
+    mass_equivalent_kg_ += mass_kg * (1 + car.rotating_mass_factor);
+    axle_normal_force_n_[c] = mass_kg * kGravity / kAxlesPerCar;
+    axle_rotating_mass_kg_[c] = mass_kg * car.rotating_mass_factor / kAxlesPerCar;
   }
   for (auto& a : axles_) a.speed_mps = speed_;
+  target_decel_ = demanded_decel_mps2();
   update_sensors();
 }
 
@@ -52,7 +56,7 @@ double TrainModel::friction(std::size_t car) const noexcept {
   return std::max(0.05, scenario_.friction_at_zero + scenario_.friction_per_kmh * speed_ * 3.6);
 }
 
-double TrainModel::target_decel_mps2() const noexcept {
+double TrainModel::demanded_decel_mps2() const noexcept {
   switch (scenario_.demand) {
     case control::Demand::release: return 0;
     case control::Demand::service: return scenario_.service_level * train_.full_service_decel(speed_);
@@ -78,12 +82,13 @@ double TrainModel::backup_pressure_pa(std::size_t bogie) const noexcept {
   const double mass = 0.5 * (car.tare_mass_kg + fraction * car.aw3_payload_kg) * (1 + car.rotating_mass_factor);
   const double preset = car.motor ? train_.brake.preset_friction_motor : train_.brake.preset_friction_trailer;
   return std::min(train_.max_cylinder_pressure_pa,
-                  control::bogie_pressure_pa(train_.brake, preset, mass * target_decel_mps2()));
+                  control::bogie_pressure_pa(train_.brake, preset, mass * target_decel_));
 }
 
 void TrainModel::step(const Targets& targets) noexcept {
   const double dt = kStep;
   const bool backup = !targets.fresh;
+  const double ed_limit_n = ed_physical_limit()(speed_);
 
   // Traction units: ED follows the request with a lag, within what it can give now.
   for (std::size_t c = 0; c < train_.car_count; ++c) {
@@ -92,7 +97,7 @@ void TrainModel::step(const Targets& targets) noexcept {
       constexpr std::size_t kAxlesPerCar = kBogiesPerCar * kAxlesPerBogie;
       bool car_slides = false;
       for (std::size_t a = c * kAxlesPerCar; a < (c + 1) * kAxlesPerCar; ++a) car_slides = car_slides || axles_[a].sliding;
-      target = car_slides ? 0.0 : std::min(targets.ed_request_n[c], ed_physical_limit()(speed_));
+      target = car_slides ? 0.0 : std::min(targets.ed_request_n[c], ed_limit_n);
     }
     ed_achieved_n_[c] += (target - ed_achieved_n_[c]) * ed_lag_gain_;
   }
@@ -113,17 +118,15 @@ void TrainModel::step(const Targets& targets) noexcept {
 
     const double ep = control::bogie_force_n(train_.brake, friction(car), cylinders_[b].pressure_pa());
     const double ed = train_.cars[car].motor ? ed_achieved_n_[car] / kBogiesPerCar : 0.0;
-    const double normal_n = car_mass_kg_[car] * kGravity / (kBogiesPerCar * kAxlesPerBogie);
-    const double rotating_kg = car_mass_kg_[car] * train_.cars[car].rotating_mass_factor / (kBogiesPerCar * kAxlesPerBogie);
+    const double demand = (ep + ed) / kAxlesPerBogie;
+    const double peak = scenario_.adhesion * axle_normal_force_n_[car];
     for (std::size_t k = 0; k < kAxlesPerBogie; ++k) {
       Axle& axle = axles_[b * kAxlesPerBogie + k];
-      const double demand = (ep + ed) / kAxlesPerBogie;
-      const double peak = scenario_.adhesion * normal_n;
       double transmitted = demand;
       if (!axle.sliding && demand > peak) axle.sliding = true;
       if (axle.sliding) {
         transmitted = kKineticAdhesionRatio * peak;
-        axle.speed_mps += (transmitted - demand) / rotating_kg * dt;
+        axle.speed_mps += (transmitted - demand) / axle_rotating_mass_kg_[car] * dt;
         axle.speed_mps = std::clamp(axle.speed_mps, 0.0, speed_);
         if (axle.speed_mps >= speed_ && demand <= peak) axle.sliding = false;
       }
@@ -153,9 +156,13 @@ void TrainModel::step(const Targets& targets) noexcept {
     if (speed_ == 0) decel_ = 0;
   }
   time_ += dt;
+  target_decel_ = demanded_decel_mps2();
   // A stopped train does not roll: the axles stop with it.
   if (speed_ == 0)
     for (auto& a : axles_) a.speed_mps = 0, a.sliding = false, a.wsp_dumping = false;
+  any_sliding_ = false;
+  for (std::size_t a = 0; a < train_.bogie_count() * kAxlesPerBogie; ++a)
+    any_sliding_ = any_sliding_ || axles_[a].wsp_dumping || axles_[a].sliding;
   if (++steps_since_sample_ == kStepsPerSensorSample) {
     steps_since_sample_ = 0;
     update_sensors();
@@ -184,12 +191,6 @@ void TrainModel::update_sensors() noexcept {
     r.achieved_n = motor ? std::max(0.0, ed_achieved_n_[c] * scenario_.ed_feedback_gain + kEdNoiseN * noise_()) : 0.0;
     r.available_n = motor && scenario_.ed_enabled ? ed_physical_limit()(speed_) : 0.0;
   }
-}
-
-bool TrainModel::any_sliding() const noexcept {
-  for (std::size_t a = 0; a < train_.bogie_count() * kAxlesPerBogie; ++a)
-    if (axles_[a].wsp_dumping || axles_[a].sliding) return true;
-  return false;
 }
 
 std::uint32_t TrainModel::valve_actions() const noexcept {

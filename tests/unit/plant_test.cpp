@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "brake/plant/brake_cylinder.hpp"
+#include "brake/plant/gaussian_noise.hpp"
 #include "brake/plant/scenario.hpp"
 #include "brake/plant/train_model.hpp"
 
@@ -68,6 +69,36 @@ TEST(TrainModel, DistanceIsTheIntegralOfSpeedAndEnergyIsConserved) {
   const double v1 = train.speed_mps();
   EXPECT_NEAR(0.5 * (v0 * v0 - v1 * v1), work_per_mass, 0.01 * work_per_mass);
   EXPECT_NEAR(train.position_m(), 0.5 * (v0 + v1) * 20.0, 0.01 * train.position_m());  // near-constant decel
+}
+
+// The sensor noise is a standard normal: mean 0, variance 1, 4.55 % beyond
+// two sigma and 0.27 % beyond three, and the same sequence for the same seed.
+TEST(GaussianNoise, IsStandardNormalAndRepeatsPerSeed) {
+  constexpr int kSamples = 1'000'000;
+  bpl::GaussianNoise noise(7);
+  double sum = 0, sum_sq = 0;
+  int beyond_2 = 0, beyond_3 = 0;
+  for (int i = 0; i < kSamples; ++i) {
+    const double x = noise();
+    sum += x;
+    sum_sq += x * x;
+    beyond_2 += std::abs(x) > 2;
+    beyond_3 += std::abs(x) > 3;
+  }
+  EXPECT_NEAR(sum / kSamples, 0, 0.005);  // 5 standard errors
+  EXPECT_NEAR(sum_sq / kSamples, 1, 0.007);
+  EXPECT_NEAR(static_cast<double>(beyond_2) / kSamples, 0.0455, 0.0011);
+  EXPECT_NEAR(static_cast<double>(beyond_3) / kSamples, 0.0027, 0.00026);
+
+  bpl::GaussianNoise a(42), b(42), c(43);
+  bool all_equal = true, any_differs = false;
+  for (int i = 0; i < 100; ++i) {
+    const double x = a();
+    all_equal = all_equal && x == b();
+    any_differs = any_differs || x != c();
+  }
+  EXPECT_TRUE(all_equal);
+  EXPECT_TRUE(any_differs);
 }
 
 TEST(BrakeCylinder, StepResponseHasItsDeadTimeAndReaches90PercentIn1p5To2s) {

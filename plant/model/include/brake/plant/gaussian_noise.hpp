@@ -1,16 +1,22 @@
 #pragma once
 // Seeded Gaussian noise for the sensor models, fast enough for a 1 kHz plant:
-// xoshiro256** (Blackman and Vigna) seeded through splitmix64, and
-// Marsaglia's polar method using both values it yields (no trigonometry).
+// Boost.Random's ziggurat normal distribution (no logarithm on its common
+// path) over xoshiro256** (Blackman and Vigna), seeded through splitmix64.
+// Neither the standard library nor Boost 1.74 has a generator this fast.
 // Deterministic per seed.
-#include <cmath>
+#include <boost/random/normal_distribution.hpp>
 #include <cstdint>
 
 namespace brake::plant {
 
-class GaussianNoise {
+// xoshiro256**, as a uniform random bit generator.
+class Xoshiro256 {
  public:
-  explicit GaussianNoise(std::uint64_t seed) noexcept {
+  using result_type = std::uint64_t;
+  static constexpr result_type min() noexcept { return 0; }
+  static constexpr result_type max() noexcept { return ~result_type{0}; }
+
+  explicit Xoshiro256(std::uint64_t seed) noexcept {
     for (auto& s : state_) {
       seed += 0x9E3779B97F4A7C15ull;
       std::uint64_t z = seed;
@@ -20,27 +26,7 @@ class GaussianNoise {
     }
   }
 
-  // One standard normal sample.
-  double operator()() noexcept {
-    if (has_spare_) {
-      has_spare_ = false;
-      return spare_;
-    }
-    double x, y, s;
-    do {
-      x = 2 * uniform() - 1;
-      y = 2 * uniform() - 1;
-      s = x * x + y * y;
-    } while (s >= 1 || s == 0);
-    const double f = std::sqrt(-2.0 * std::log(s) / s);
-    spare_ = y * f;
-    has_spare_ = true;
-    return x * f;
-  }
-
- private:
-  static std::uint64_t rotl(std::uint64_t x, int k) noexcept { return (x << k) | (x >> (64 - k)); }
-  double uniform() noexcept {  // [0, 1) with 53 bits
+  result_type operator()() noexcept {
     const std::uint64_t result = rotl(state_[1] * 5, 7) * 9;
     const std::uint64_t t = state_[1] << 17;
     state_[2] ^= state_[0];
@@ -49,12 +35,23 @@ class GaussianNoise {
     state_[0] ^= state_[3];
     state_[2] ^= t;
     state_[3] = rotl(state_[3], 45);
-    return static_cast<double>(result >> 11) * 0x1.0p-53;
+    return result;
   }
 
+ private:
+  static std::uint64_t rotl(std::uint64_t x, int k) noexcept { return (x << k) | (x >> (64 - k)); }
   std::uint64_t state_[4]{};
-  double spare_ = 0;
-  bool has_spare_ = false;
+};
+
+class GaussianNoise {
+ public:
+  explicit GaussianNoise(std::uint64_t seed) noexcept : engine_(seed) {}
+  // One standard normal sample.
+  double operator()() noexcept { return normal_(engine_); }
+
+ private:
+  Xoshiro256 engine_;
+  boost::random::normal_distribution<double> normal_;
 };
 
 }  // namespace brake::plant

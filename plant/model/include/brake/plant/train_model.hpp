@@ -61,13 +61,13 @@ class TrainModel {
   double position_m() const noexcept { return position_; }
   double decel_mps2() const noexcept { return decel_; }  // true -dv/dt
   bool stopped() const noexcept { return speed_ <= 0; }
-  bool any_sliding() const noexcept;
+  bool any_sliding() const noexcept { return any_sliding_; }
   std::uint32_t valve_actions() const noexcept;
   std::uint32_t wsp_dumps() const noexcept { return wsp_dumps_; }
   double cylinder_pressure_pa(std::size_t bogie) const noexcept { return cylinders_[bogie].pressure_pa(); }
   double friction(std::size_t car) const noexcept;
   // What the command asks for now, from the true speed and time: the metric's target.
-  double target_decel_mps2() const noexcept;
+  double target_decel_mps2() const noexcept { return target_decel_; }
 
  private:
   struct Axle {
@@ -76,12 +76,15 @@ class TrainModel {
     bool wsp_dumping = false;
   };
   double backup_pressure_pa(std::size_t bogie) const noexcept;
+  double demanded_decel_mps2() const noexcept;
   void update_sensors() noexcept;
 
   control::TrainConfig train_;
   Scenario scenario_;
   Davis davis_;
-  std::array<double, kMaxCars> car_mass_kg_{};
+  // Per car, of each of its axles: the wheel-rail normal force and the rotating mass.
+  std::array<double, kMaxCars> axle_normal_force_n_{};
+  std::array<double, kMaxCars> axle_rotating_mass_kg_{};
   double mass_equivalent_kg_ = 0;
   double mass_static_kg_ = 0;
   std::array<BrakeCylinder, kMaxBogies> cylinders_;
@@ -93,6 +96,8 @@ class TrainModel {
   int steps_since_sample_ = 0;
   double ed_lag_gain_;  // 1 - exp(-kStep / tau) of the traction unit's response
   double time_ = 0, speed_ = 0, position_ = 0, decel_ = 0;
+  double target_decel_ = 0;  // demanded_decel_mps2() at time_ and speed_, once per step
+  bool any_sliding_ = false;
   std::uint32_t wsp_dumps_ = 0;
 };
 
