@@ -58,9 +58,18 @@ int main(int argc, char** argv) {
     const double per_car_high = (r["cycle_8car_ns"].get<double>() - r["cycle_4car_ns"].get<double>()) / 4;
     r["cycle_ns_per_added_car"] = per_car_high;
     r["cycle_linearity"] = per_car_low > 0 ? per_car_high / per_car_low : 0.0;
-    const auto& matrix = median.at("BM_PaperMatrix/iterations:3");
-    r["matrix_wall_s"] = to_ns(matrix["real_time"].get<double>(), matrix["time_unit"].get<std::string>()) * 1e-9;
-    r["sim_realtime_factor"] = matrix["simulated_s_per_s"].get<double>();
+    // The matrix on one thread, then on every core (the last BM_PaperMatrix run).
+    std::string all_cores;
+    for (const auto& [name, b] : median)
+      if (name.starts_with("BM_PaperMatrix/") && !name.starts_with("BM_PaperMatrix/1/")) all_cores = name;
+    auto matrix = [&](const std::string& name, const std::string& suffix) {
+      const auto& b = median.at(name);
+      r["matrix_wall_s" + suffix] = to_ns(b["real_time"].get<double>(), b["time_unit"].get<std::string>()) * 1e-9;
+      r["sim_realtime_factor" + suffix] = b["simulated_s_per_s"].get<double>();
+    };
+    matrix("BM_PaperMatrix/1/iterations:3/real_time", "");
+    matrix(all_cores, "_all_cores");
+    r["sim_threads_all_cores"] = std::stoi(all_cores.substr(std::string("BM_PaperMatrix/").size()));
 
     const auto latency = read_json(latency_file);
     for (const char* who : {"ours", "cyclictest"})
@@ -98,8 +107,9 @@ int main(int argc, char** argv) {
     row("wakeup latency max, ours", "latency_ours_max_us", "µs", "");
     row("wakeup latency max, cyclictest", "latency_cyclictest_max_us", "µs", "");
     row("p99 ours / cyclictest", "latency_p99_ratio", "", "≤ 1.2");
-    row("brake-sim, simulated seconds per wall second", "sim_realtime_factor", "", "≥ 10,000");
-    row("brake-sim, whole paper matrix", "matrix_wall_s", "s", "< 2 s");
+    row("brake-sim, simulated s per wall s, one thread", "sim_realtime_factor", "", "≥ 10,000");
+    row("brake-sim --all, simulated s per wall s, every core", "sim_realtime_factor_all_cores", "", "≥ 10,000");
+    row("brake-sim --all, whole paper matrix, every core", "matrix_wall_s_all_cores", "s", "< 2 s");
     row("daemon peak RSS after start-up", "daemon_hwm_kib", "MiB", "≤ 16 MiB", 1.0 / 1024);
     row("daemon heap allocations per cycle", "daemon_allocations_per_cycle", "", "0");
     std::printf("\nmachine: %s\n", machine.c_str());

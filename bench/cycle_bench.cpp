@@ -3,7 +3,9 @@
 // it, and brake-sim's throughput on the paper's matrix.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <array>
+#include <thread>
 #include <vector>
 
 #include "brake/gateway/gateway.hpp"
@@ -11,6 +13,7 @@
 #include "brake/plant/train_bus.hpp"
 #include "brake/proto/codec.hpp"
 #include "paper_figures.hpp"
+#include "matrix.hpp"
 #include "report.hpp"
 #include "trains.hpp"
 
@@ -94,7 +97,8 @@ void BM_GatewayCycle(benchmark::State& state) {
   if (gateway.inputs().rejections().total() != 0) state.SkipWithError("inputs were rejected: the cycle is not the real one");
 }
 
-// brake-sim --all: both modes of every paper scenario, in lockstep.
+// brake-sim --all: both modes of every paper scenario, in lockstep, on
+// state.range(0) threads (1: the speed of one run on one core).
 void BM_PaperMatrix(benchmark::State& state) {
   std::vector<bpl::Scenario> scenarios;
   for (const auto name : bpl::kPaperMatrix)
@@ -102,9 +106,8 @@ void BM_PaperMatrix(benchmark::State& state) {
   const auto config = bc::paper_test_train();
   double simulated_s = 0;
   for (auto _ : state) {
-    for (const auto& s : scenarios)
-      for (auto mode : {bc::Mode::decel, bc::Mode::nominal})
-        simulated_s += bpl::run_lockstep(s, mode, config).metrics.stop_time_s;
+    for (const auto& row : bpl::run_matrix(scenarios, config, false, static_cast<unsigned>(state.range(0))))
+      simulated_s += row.decel.metrics.stop_time_s + row.nominal.metrics.stop_time_s;
   }
   state.counters["simulated_s_per_s"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
 }
@@ -114,5 +117,10 @@ void BM_PaperMatrix(benchmark::State& state) {
 BENCHMARK(BM_CodecFrameSet)->Arg(2)->Arg(8);
 BENCHMARK(BM_ControlStep)->Arg(2)->Arg(8);
 BENCHMARK(BM_GatewayCycle)->Arg(1)->Arg(2)->Arg(4)->Arg(8);
-BENCHMARK(BM_PaperMatrix)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_PaperMatrix)
+    ->Arg(1)
+    ->Arg(std::max(2u, std::thread::hardware_concurrency()))
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3)
+    ->UseRealTime();
 BENCHMARK_MAIN();

@@ -1,9 +1,10 @@
 add_subdirectory(model)
 
-# What brake-sim and brake-plant print and plot.
-add_library(brake_report STATIC sim/report.cpp sim/svg_plot.cpp)
+# What brake-sim and brake-plant print and plot, and the matrix on all cores.
+find_package(Threads REQUIRED)
+add_library(brake_report STATIC sim/report.cpp sim/svg_plot.cpp sim/matrix.cpp)
 target_include_directories(brake_report PUBLIC sim)
-target_link_libraries(brake_report PUBLIC brake_plant nlohmann_json::nlohmann_json PRIVATE brake_warnings)
+target_link_libraries(brake_report PUBLIC brake_plant nlohmann_json::nlohmann_json Threads::Threads PRIVATE brake_warnings)
 target_compile_definitions(brake_report PRIVATE BRAKE_SOURCE_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
 
 add_executable(brake-sim sim/brake_sim.cpp)

@@ -12,7 +12,7 @@ gtest_discover_tests(unit_tests PROPERTIES LABELS unit)
 
 # Scenario tests (label scenario): the paper's matrix in lockstep, regression bounds.
 add_executable(scenario_tests scenario/matrix_test.cpp)
-target_link_libraries(scenario_tests PRIVATE brake_plant brake_warnings GTest::gtest_main)
+target_link_libraries(scenario_tests PRIVATE brake_plant brake_report brake_warnings GTest::gtest_main)
 target_compile_definitions(scenario_tests PRIVATE BRAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(scenario_tests PROPERTIES LABELS scenario)
 

@@ -1,6 +1,6 @@
 // brake-sim: the plant and the daemon's controller in lockstep, no CAN.
 //   brake-sim --scenario NAME|FILE --mode nominal|decel|pi [--json] [--csv FILE] [--plot FILE]
-//   brake-sim --all [--json] [--plot-dir DIR]
+//   brake-sim --all [--json] [--plot-dir DIR] [--jobs N]
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
@@ -8,8 +8,10 @@
 #include <iostream>
 #include <fstream>
 #include <map>
+#include <thread>
 
 #include "brake/plant/lockstep.hpp"
+#include "matrix.hpp"
 #include "paper_figures.hpp"
 #include "report.hpp"
 
@@ -46,18 +48,29 @@ void print_footer() {
               "most +36%%).\n");
 }
 
-int run_all(const std::filesystem::path& dir, bool json, const std::string& plot_dir) {
+void print_valve_rates(const std::vector<bpl::ValveRate>& table) {
+  std::printf("\n%-30s | %5s %5s %5s | %5s\n", "Table 4: valve actions by kind", "dec", "nom", "rate", "paper");
+  for (const auto& v : table)
+    std::printf("%-30s | %5llu %5llu %+4.0f%% | %+4.0f%%\n", std::string(v.kind).c_str(),
+                static_cast<unsigned long long>(v.decel), static_cast<unsigned long long>(v.nominal), 100 * v.rate(),
+                100 * v.paper_rate);
+}
+
+int run_all(const std::filesystem::path& dir, bool json, const std::string& plot_dir, unsigned jobs) {
   const auto config = bc::paper_test_train();
+  std::vector<bpl::Scenario> scenarios;
+  for (const auto name : bpl::kPaperMatrix) scenarios.push_back(bpl::find_scenario(std::string(name), dir));
+  const bool plot = !plot_dir.empty();
+  if (jobs == 0) jobs = std::max(1u, std::thread::hardware_concurrency());
   const auto start = std::chrono::steady_clock::now();
+  const auto rows = bpl::run_matrix(scenarios, config, plot, jobs);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!json) print_header();
-  for (const auto entry : bpl::kPaperMatrix) {
-    const std::string name(entry);
-    const auto scenario = bpl::find_scenario(name, dir);
-    const bool plot = !plot_dir.empty();
-    const auto d = bpl::run_lockstep(scenario, bc::Mode::decel, config, plot);
-    const auto n = bpl::run_lockstep(scenario, bc::Mode::nominal, config, plot);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& name = scenarios[i].name;
+    const auto& [d, n] = rows[i];
     if (plot)
-      bpl::write_plot(plot_dir + "/" + name + ".svg", name + " (" + scenario.paper_reference + ")",
+      bpl::write_plot(plot_dir + "/" + name + ".svg", name + " (" + scenarios[i].paper_reference + ")",
                       {{"decel", &d.trace}, {"nominal", &n.trace}});
     if (json) {
       std::cout << bpl::metrics_json(name, "decel", d.metrics).dump() << "\n"
@@ -66,10 +79,10 @@ int run_all(const std::filesystem::path& dir, bool json, const std::string& plot
     }
     print_row(name, d.metrics, n.metrics);
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!json) {
     print_footer();
-    std::printf("matrix: %zu scenarios x 2 modes in %.2f s wall\n", bpl::kPaperMatrix.size(), wall);
+    print_valve_rates(bpl::valve_rates_by_kind(scenarios, rows));
+    std::printf("matrix: %zu scenarios x 2 modes in %.2f s wall on %u threads\n", rows.size(), wall, jobs);
   }
   return 0;
 }
@@ -107,6 +120,7 @@ int main(int argc, char** argv) {
   std::string scenario_name, mode_text = "decel", csv, plot, plot_dir;
   std::string scenario_dir = bpl::default_scenario_dir();
   bool all = false, json = false;
+  unsigned jobs = 0;
   app.add_option("--scenario", scenario_name, "Scenario name (in --scenario-dir) or a scenario file");
   app.add_option("--mode", mode_text, "Control mode")->check(CLI::IsMember({"nominal", "decel", "pi"}));
   app.add_flag("--all", all, "Run every paper scenario in nominal and decel modes");
@@ -114,6 +128,7 @@ int main(int argc, char** argv) {
   app.add_option("--csv", csv, "Write the trace of the run as CSV");
   app.add_option("--plot", plot, "Write an SVG plot of deceleration against time for all three modes");
   app.add_option("--plot-dir", plot_dir, "With --all: one SVG per scenario in this directory");
+  app.add_option("--jobs", jobs, "With --all: runs at once (default: one per core)")->check(CLI::NonNegativeNumber);
   app.add_option("--scenario-dir", scenario_dir, "Where scenario names are looked up");
   std::string rows_from;
   std::vector<std::string> plot_traces;
@@ -121,7 +136,7 @@ int main(int argc, char** argv) {
   app.add_option("--plot-trace", plot_traces, "LABEL=CSV: with --plot, plot these traces (brake-plant --csv) instead");
   CLI11_PARSE(app, argc, argv);
   try {
-    if (all) return run_all(scenario_dir, json, plot_dir);
+    if (all) return run_all(scenario_dir, json, plot_dir, jobs);
     if (!rows_from.empty()) return print_rows_from(rows_from);
     if (!plot_traces.empty()) {
       if (plot.empty()) throw bpl::ScenarioError("--plot-trace needs --plot FILE");

@@ -19,20 +19,21 @@ struct PaperRow {
   // For the Table 2 rows the paper gives the average deceleration itself.
   double avg_decel, avg_nominal, max_decel, max_nominal;
   bool average_is_absolute;
-  double valve_rate;  // Table 4: increase of valve actions, decel over nominal, for this kind of test
+  std::string_view test_kind;  // Table 4's "type of tests"; empty for the Table 2 rows
+  double valve_rate;           // Table 4: increase of valve actions, decel over nominal, for this kind of test
 };
 
 inline constexpr PaperRow kPaperRows[] = {
-    {"table2-full-service-pneumatic", -0.990911, -0.982719, -0.02601, 0.042848, true, 0},
-    {"table2-fast-blended", -1.133771, -1.132026, -0.01701, -0.01838, true, 0},
-    {"friction-0.5", -0.02343, 0.29539, 0.034695, 0.498566, false, 0.26},
-    {"friction-speed", -0.04713, 0.05048, 0.042405, 0.229123, false, 0.26},
-    {"uphill-25", 0.03656, 0.20393, -0.02743, 0.228948, false, 0.29},
-    {"ramp-varying", -0.07623, 0.03648, 0.117281, 0.264435, false, 0.29},
-    {"load-aw3-reported-aw0-actual", -0.0248, 0.18829, 0.119957, 0.35455, false, 0.18},
-    {"pressure-sensor-5pct", -0.09472, -0.13709, 0.080415, 0.114267, false, 0.28},
-    {"ed-feedback-10pct", -0.03343, -0.06117, -0.02323, -0.08865, false, 0.36},
-    {"combined", -0.06408, 0.13107, 0.113254, 0.385273, false, 0.36},
+    {"table2-full-service-pneumatic", -0.990911, -0.982719, -0.02601, 0.042848, true, "", 0},
+    {"table2-fast-blended", -1.133771, -1.132026, -0.01701, -0.01838, true, "", 0},
+    {"friction-0.5", -0.02343, 0.29539, 0.034695, 0.498566, false, "pad friction", 0.26},
+    {"friction-speed", -0.04713, 0.05048, 0.042405, 0.229123, false, "pad friction", 0.26},
+    {"uphill-25", 0.03656, 0.20393, -0.02743, 0.228948, false, "line ramp", 0.29},
+    {"ramp-varying", -0.07623, 0.03648, 0.117281, 0.264435, false, "line ramp", 0.29},
+    {"load-aw3-reported-aw0-actual", -0.0248, 0.18829, 0.119957, 0.35455, false, "vehicle load", 0.18},
+    {"pressure-sensor-5pct", -0.09472, -0.13709, 0.080415, 0.114267, false, "cylinder pressure sensor error", 0.28},
+    {"ed-feedback-10pct", -0.03343, -0.06117, -0.02323, -0.08865, false, "ED force feedback error", 0.36},
+    {"combined", -0.06408, 0.13107, 0.113254, 0.385273, false, "combined uncertainties", 0.36},
 };
 
 inline std::optional<PaperRow> paper_row(std::string_view scenario) {

@@ -7,6 +7,8 @@
 #include <cmath>
 
 #include "brake/plant/lockstep.hpp"
+#include "matrix.hpp"
+#include "paper_figures.hpp"
 
 namespace bc = brake::control;
 namespace bpl = brake::plant;
@@ -70,5 +72,26 @@ TEST(Ato, StationStopsTrackTheCommand) {
   for (const char* name : {"ato-1", "ato-2"}) {
     const auto d = run(name, bc::Mode::decel);
     EXPECT_LT(std::abs(d.avg_decel_diff), 0.05) << name;
+  }
+}
+
+// Table 4 counts valve actions per kind of test over 12 to 84 test groups; one
+// scenario on one noise seed varies by +/-15 % (ramp-varying alone: +21 to +50 %
+// over seeds 1-8). Summed per kind over five noise seeds, as groups, decel may
+// add no more valve actions than the paper's rate for that kind.
+TEST(Table4, ValveActionsPerKindOfTestRiseNoMoreThanThePapersRates) {
+  std::vector<bpl::Scenario> scenarios;
+  for (unsigned seed = 1; seed <= 5; ++seed)
+    for (const auto& row : bpl::kPaperRows) {
+      if (row.test_kind.empty()) continue;
+      scenarios.push_back(bpl::find_scenario(std::string(row.scenario), BRAKE_SOURCE_DIR "/plant/scenarios"));
+      scenarios.back().seed = seed;
+    }
+  const auto rows = bpl::run_matrix(scenarios, bc::paper_test_train(), false);
+  const auto table = bpl::valve_rates_by_kind(scenarios, rows);
+  EXPECT_EQ(table.size(), 6u);
+  for (const auto& kind : table) {
+    EXPECT_GT(kind.nominal, 5 * 150u) << kind.kind;  // the loop does act: some 200 openings per stop
+    EXPECT_LE(kind.rate(), kind.paper_rate) << kind.kind << ": " << kind.decel << " against " << kind.nominal;
   }
 }

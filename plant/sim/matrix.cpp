@@ -1,0 +1,60 @@
+#include "matrix.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "paper_figures.hpp"
+
+namespace brake::plant {
+
+std::vector<MatrixRow> run_matrix(const std::vector<Scenario>& scenarios, const control::Config& config,
+                                  bool keep_trace, unsigned threads) {
+  std::vector<MatrixRow> rows(scenarios.size());
+  const std::size_t runs = 2 * scenarios.size();
+  std::atomic<std::size_t> next{0};
+  std::mutex failure_mutex;
+  std::exception_ptr failure;
+  // Each worker takes the next run until none is left, so a long run (an ATO
+  // stop) does not hold back the runs queued behind it.
+  auto worker = [&] {
+    for (std::size_t k; (k = next.fetch_add(1)) < runs;) {
+      auto& row = rows[k / 2];
+      try {
+        if (k % 2 == 0) {
+          row.decel = run_lockstep(scenarios[k / 2], control::Mode::decel, config, keep_trace);
+        } else {
+          row.nominal = run_lockstep(scenarios[k / 2], control::Mode::nominal, config, keep_trace);
+        }
+      } catch (...) {
+        const std::lock_guard lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+      }
+    }
+  };
+  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  {
+    std::vector<std::jthread> helpers;
+    for (unsigned t = 1; t < threads && t < runs; ++t) helpers.emplace_back(worker);
+    worker();
+  }
+  if (failure) std::rethrow_exception(failure);
+  return rows;
+}
+
+std::vector<ValveRate> valve_rates_by_kind(const std::vector<Scenario>& scenarios, const std::vector<MatrixRow>& rows) {
+  std::vector<ValveRate> table;
+  for (std::size_t i = 0; i < scenarios.size() && i < rows.size(); ++i) {
+    const auto paper = paper_row(scenarios[i].name);
+    if (!paper || paper->test_kind.empty()) continue;
+    auto kind = std::find_if(table.begin(), table.end(), [&](const ValveRate& v) { return v.kind == paper->test_kind; });
+    if (kind == table.end()) kind = table.insert(table.end(), ValveRate{paper->test_kind, 0, 0, paper->valve_rate});
+    kind->decel += rows[i].decel.metrics.valve_actions;
+    kind->nominal += rows[i].nominal.metrics.valve_actions;
+  }
+  return table;
+}
+
+}  // namespace brake::plant

@@ -1,0 +1,32 @@
+#pragma once
+// The paper's matrix, both modes of every scenario, on all cores. The runs are
+// independent and each is deterministic, so they go to worker threads and
+// come back in matrix order: the same table for any number of threads.
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+#include "brake/plant/lockstep.hpp"
+
+namespace brake::plant {
+
+struct MatrixRow {
+  RunResult decel, nominal;
+};
+
+// One row per scenario, in the order given; `threads` 0 means one per core.
+std::vector<MatrixRow> run_matrix(const std::vector<Scenario>& scenarios, const control::Config& config,
+                                  bool keep_trace, unsigned threads = 0);
+
+// Paper Table 4: valve actions summed over every run of one kind of test
+// (the paper sums 12 to 84 test groups per kind), decel over nominal.
+struct ValveRate {
+  std::string_view kind;
+  std::uint64_t decel = 0, nominal = 0;
+  double paper_rate = 0;
+  double rate() const { return nominal ? static_cast<double>(decel) / static_cast<double>(nominal) - 1 : 0.0; }
+};
+// rows[i] is scenarios[i]'s; scenarios without a Table 4 kind are left out.
+std::vector<ValveRate> valve_rates_by_kind(const std::vector<Scenario>& scenarios, const std::vector<MatrixRow>& rows);
+
+}  // namespace brake::plant
