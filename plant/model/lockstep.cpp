@@ -17,8 +17,9 @@ RunResult run_lockstep(const Scenario& scenario, control::Mode mode, const contr
   RunResult result;
   const auto steps_per_period = static_cast<long>(std::lround(c.control.period_s / TrainModel::kStep));
   Targets targets;
-  for (long k = 0; !train.stopped() && train.time_s() < scenario.time_limit_s; ++k) {
-    if (k % steps_per_period == 0) {
+  for (long step_in_period = 0; !train.stopped() && train.time_s() < scenario.time_limit_s; ++step_in_period) {
+    if (step_in_period == steps_per_period) step_in_period = 0;
+    if (step_in_period == 0) {
       // One bus period: the train's frames reach the gateway, its frames reach the train.
       const double now = train.time_s();
       for (const auto& frame : bus.frames(train, true)) gateway.receive(frame, now);

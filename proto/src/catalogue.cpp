@@ -1,16 +1,35 @@
 #include "brake/proto/catalogue.hpp"
 
+#include <array>
 #include <charconv>
 
 namespace brake::proto {
 
+namespace {
+
+// The message of every standard ID, from the catalogue at compile time: one
+// load per received frame. 0 is not ours, else the catalogue index + 1.
+constexpr std::size_t kStandardIds = 0x800;
+constexpr std::array<std::uint8_t, kStandardIds> kMessageOfId = [] {
+  std::array<std::uint8_t, kStandardIds> table{};
+  for (std::size_t k = 0; k < kCatalogue.size(); ++k)
+    for (std::size_t i = 0; i < kCatalogue[k].instances(); ++i) table[kCatalogue[k].id(i)] = static_cast<std::uint8_t>(k + 1);
+  return table;
+}();
+
+static_assert([] {
+  std::size_t claimed = 0, ids = 0;
+  for (const auto& m : kCatalogue) ids += m.instances();
+  for (auto k : kMessageOfId) claimed += k != 0;
+  return claimed == ids;
+}(), "two messages claim the same CAN ID");
+
+}  // namespace
+
 std::optional<Address> find_address(std::uint32_t id, bool extended) noexcept {
-  if (extended) return std::nullopt;
-  for (const auto& m : kCatalogue) {
-    if (id >= m.base_id && id < m.base_id + m.instances())
-      return Address{&m, static_cast<std::uint8_t>(id - m.base_id)};
-  }
-  return std::nullopt;
+  if (extended || id >= kStandardIds || kMessageOfId[id] == 0) return std::nullopt;
+  const auto& m = kCatalogue[kMessageOfId[id] - 1];
+  return Address{&m, static_cast<std::uint8_t>(id - m.base_id)};
 }
 
 const MessageSpec* find_message(std::string_view name) noexcept {

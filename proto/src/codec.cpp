@@ -118,7 +118,7 @@ PackResult encode(const MessageSpec& message, std::size_t instance, std::uint8_t
       return {false, i};
     }
     // The range limits need not be on the grid: keep the raw value inside the field.
-    const double raw = std::clamp((value - s.offset) / s.factor, 0.0, static_cast<double>(s.raw_max()));
+    const double raw = std::clamp((value - s.offset) * s.raw_per_unit, 0.0, static_cast<double>(s.raw_max()));
     word |= round_raw(raw) << s.start_bit;
   }
   out.id = message.id(instance);

@@ -115,6 +115,25 @@ TEST(Codec, WrongLengthUnknownIdAndExtendedIdAreRejected) {
   EXPECT_EQ(bp::unpack(ext, d), bp::FrameError::unknown_id);
 }
 
+// Every ID of the catalogue maps to its message and instance, and nothing else does.
+TEST(Catalogue, EveryStandardIdFindsItsMessageOrNone) {
+  std::size_t ours = 0;
+  for (std::uint32_t id = 0; id < 0x800; ++id) {
+    const auto address = bp::find_address(id, false);
+    if (!address) continue;
+    ++ours;
+    EXPECT_EQ(address->message->id(address->instance), id);
+    EXPECT_LT(address->instance, address->message->instances());
+    EXPECT_FALSE(bp::find_address(id, true)) << id;
+  }
+  EXPECT_EQ(ours, 1 + bp::kMaxBogies + 2 * bp::kMaxCars + 2);  // command, feedback, ED, targets, status, health
+  EXPECT_EQ(bp::find_address(0x200 + bp::kMaxBogies - 1, false)->instance, bp::kMaxBogies - 1);
+  EXPECT_FALSE(bp::find_address(0x200 + bp::kMaxBogies, false));
+  EXPECT_FALSE(bp::find_address(0x502, false));
+  EXPECT_FALSE(bp::find_address(0x900, false));
+  EXPECT_FALSE(bp::find_address(0xFFFFFFFF, false));
+}
+
 TEST(Codec, RawValueBeyondThePhysicalRangeIsOutOfRange) {
   // brake_mode has 3 bits (0..7) but only 0..4 are defined.
   const auto& m = bp::spec(bp::MessageKind::brake_command);

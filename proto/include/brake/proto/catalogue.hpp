@@ -50,6 +50,7 @@ struct SignalSpec {
   std::string_view unit;
   std::string_view comment;
   std::span<const ValueName> values = {};
+  double raw_per_unit = 1 / factor;  // the encoder multiplies: a division per signal costs 4x more
 
   constexpr std::uint32_t raw_max() const { return (length >= 32) ? 0xFFFFFFFFu : ((1u << length) - 1u); }
 };
