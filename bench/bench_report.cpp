@@ -1,11 +1,12 @@
 // Collects scripts/bench's measurements into one JSON object (one key per
 // figure) and prints them as the README's table.
-//   bench_report --cycle FILE --latency FILE --daemon FILE --machine TEXT [--out FILE]
+//   bench_report --cycle FILE... --latency FILE --daemon FILE --machine TEXT [--out FILE]
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -29,8 +30,9 @@ double to_ns(double value, const std::string& unit) {
 
 int main(int argc, char** argv) {
   CLI::App app{"bench_report: scripts/bench's figures as one JSON object and a table"};
-  std::string cycle_file, latency_file, daemon_file, machine, out_file;
-  app.add_option("--cycle", cycle_file, "cycle_bench --benchmark_out JSON")->required();
+  std::vector<std::string> cycle_files;
+  std::string latency_file, daemon_file, machine, out_file;
+  app.add_option("--cycle", cycle_files, "cycle_bench --benchmark_out JSON (one or more)")->required();
   app.add_option("--latency", latency_file, "latency_vs_cyclictest output")->required();
   app.add_option("--daemon", daemon_file, "key=value lines of the daemon run")->required();
   app.add_option("--machine", machine, "Where this ran");
@@ -41,9 +43,11 @@ int main(int argc, char** argv) {
     r["machine"] = machine;
     // Medians of Google Benchmark's repetitions, as "BM_Name/arg_median".
     std::map<std::string, nlohmann::json> median;
-    const auto cycle = read_json(cycle_file);
-    for (const auto& b : cycle["benchmarks"])
-      if (b.value("aggregate_name", "") == "median") median[b["run_name"].get<std::string>()] = b;
+    for (const auto& file : cycle_files) {
+      const auto results = read_json(file);  // named: a range-for over read_json(file)[...] would dangle
+      for (const auto& b : results["benchmarks"])
+        if (b.value("aggregate_name", "") == "median") median[b["run_name"].get<std::string>()] = b;
+    }
     auto ns = [&](const std::string& name) {
       const auto& b = median.at(name);
       return to_ns(b["real_time"].get<double>(), b["time_unit"].get<std::string>());
@@ -52,24 +56,26 @@ int main(int argc, char** argv) {
     r["codec_frame_set_8car_ns"] = ns("BM_CodecFrameSet/8");
     r["control_step_2car_ns"] = ns("BM_ControlStep/2");
     r["control_step_8car_ns"] = ns("BM_ControlStep/8");
-    for (int cars : {1, 2, 4, 8}) r["cycle_" + std::to_string(cars) + "car_ns"] = ns("BM_GatewayCycle/" + std::to_string(cars));
-    // Linear in cars: the cost per added car from 4 to 8 against that from 1 to 4.
-    const double per_car_low = (r["cycle_4car_ns"].get<double>() - r["cycle_1car_ns"].get<double>()) / 3;
-    const double per_car_high = (r["cycle_8car_ns"].get<double>() - r["cycle_4car_ns"].get<double>()) / 4;
-    r["cycle_ns_per_added_car"] = per_car_high;
-    r["cycle_linearity"] = per_car_low > 0 ? per_car_high / per_car_low : 0.0;
-    // The matrix on one thread, then on every core (the last BM_PaperMatrix run).
-    std::string all_cores;
-    for (const auto& [name, b] : median)
-      if (name.starts_with("BM_PaperMatrix/") && !name.starts_with("BM_PaperMatrix/1/")) all_cores = name;
+    // Linear in cars: a least-squares line through the cycle's cost for 1..8
+    // cars, its slope (the cost of one more car) and how well it fits (R^2).
+    constexpr int kCars = 8;
+    double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
+    for (int cars = 1; cars <= kCars; ++cars) {
+      const double y = ns("BM_GatewayCycle/" + std::to_string(cars));
+      r["cycle_" + std::to_string(cars) + "car_ns"] = y;
+      sx += cars, sy += y, sxx += cars * cars, sxy += cars * y, syy += y * y;
+    }
+    const double n = kCars, cov = sxy - sx * sy / n, var_x = sxx - sx * sx / n, var_y = syy - sy * sy / n;
+    r["cycle_ns_per_added_car"] = cov / var_x;
+    r["cycle_linear_fit_r2"] = var_y > 0 ? cov * cov / (var_x * var_y) : 1.0;
     auto matrix = [&](const std::string& name, const std::string& suffix) {
-      const auto& b = median.at(name);
+      const auto& b = median.at(name + "/iterations:3/real_time");
       r["matrix_wall_s" + suffix] = to_ns(b["real_time"].get<double>(), b["time_unit"].get<std::string>()) * 1e-9;
       r["sim_realtime_factor" + suffix] = b["simulated_s_per_s"].get<double>();
+      r["sim_threads" + suffix] = b["threads"].get<double>();
     };
-    matrix("BM_PaperMatrix/1/iterations:3/real_time", "");
-    matrix(all_cores, "_all_cores");
-    r["sim_threads_all_cores"] = std::stoi(all_cores.substr(std::string("BM_PaperMatrix/").size()));
+    matrix("BM_PaperMatrixOneThread", "");
+    matrix("BM_PaperMatrixAllCores", "_all_cores");
 
     const auto latency = read_json(latency_file);
     for (const char* who : {"ours", "cyclictest"})
@@ -99,7 +105,8 @@ int main(int argc, char** argv) {
     for (int cars : {1, 2, 4, 8})
       row(("whole cycle, " + std::to_string(cars) + " car(s)").c_str(), "cycle_" + std::to_string(cars) + "car_ns", "µs",
           cars == 8 ? "≤ 5 µs" : "", 1e-3);
-    row("cycle cost per added car (4→8) over (1→4)", "cycle_linearity", "", "≈ 1 (linear)");
+    row("whole cycle, cost of one more car (line through 1..8 cars)", "cycle_ns_per_added_car", "µs", "", 1e-3);
+    row("whole cycle, R² of that line", "cycle_linear_fit_r2", "", "≈ 1 (linear)");
     row("wakeup latency p50, ours", "latency_ours_p50_us", "µs", "");
     row("wakeup latency p50, cyclictest", "latency_cyclictest_p50_us", "µs", "");
     row("wakeup latency p99, ours", "latency_ours_p99_us", "µs", "");

@@ -98,29 +98,33 @@ void BM_GatewayCycle(benchmark::State& state) {
 }
 
 // brake-sim --all: both modes of every paper scenario, in lockstep, on
-// state.range(0) threads (1: the speed of one run on one core).
-void BM_PaperMatrix(benchmark::State& state) {
+// `threads` threads.
+void paper_matrix(benchmark::State& state, unsigned threads) {
   std::vector<bpl::Scenario> scenarios;
   for (const auto name : bpl::kPaperMatrix)
     scenarios.push_back(bpl::find_scenario(std::string(name), bpl::default_scenario_dir()));
   const auto config = bc::paper_test_train();
   double simulated_s = 0;
   for (auto _ : state) {
-    for (const auto& row : bpl::run_matrix(scenarios, config, false, static_cast<unsigned>(state.range(0))))
+    for (const auto& row : bpl::run_matrix(scenarios, config, false, threads))
       simulated_s += row.decel.metrics.stop_time_s + row.nominal.metrics.stop_time_s;
   }
   state.counters["simulated_s_per_s"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
+  state.counters["threads"] = threads;
+}
+
+// The speed of one run on one core.
+void BM_PaperMatrixOneThread(benchmark::State& state) { paper_matrix(state, 1); }
+// What brake-sim --all does: one run per core at a time.
+void BM_PaperMatrixAllCores(benchmark::State& state) {
+  paper_matrix(state, std::max(1u, std::thread::hardware_concurrency()));
 }
 
 }  // namespace
 
 BENCHMARK(BM_CodecFrameSet)->Arg(2)->Arg(8);
 BENCHMARK(BM_ControlStep)->Arg(2)->Arg(8);
-BENCHMARK(BM_GatewayCycle)->Arg(1)->Arg(2)->Arg(4)->Arg(8);
-BENCHMARK(BM_PaperMatrix)
-    ->Arg(1)
-    ->Arg(std::max(2u, std::thread::hardware_concurrency()))
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(3)
-    ->UseRealTime();
+BENCHMARK(BM_GatewayCycle)->DenseRange(1, 8);
+BENCHMARK(BM_PaperMatrixOneThread)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
+BENCHMARK(BM_PaperMatrixAllCores)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
 BENCHMARK_MAIN();
