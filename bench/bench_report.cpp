@@ -1,6 +1,6 @@
 // Collects scripts/bench's measurements into one JSON object (one key per
 // figure) and prints them as the README's table.
-//   bench_report --cycle FILE... --latency FILE --daemon FILE --machine TEXT [--out FILE]
+//   bench_report --cycle FILE... --latency FILE [--latency-loaded FILE] --daemon FILE --machine TEXT [--out FILE]
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -34,6 +34,8 @@ int main(int argc, char** argv) {
   std::string latency_file, daemon_file, machine, out_file;
   app.add_option("--cycle", cycle_files, "cycle_bench --benchmark_out JSON (one or more)")->required();
   app.add_option("--latency", latency_file, "latency_vs_cyclictest output")->required();
+  std::string loaded_file;
+  app.add_option("--latency-loaded", loaded_file, "latency_vs_cyclictest output under stress-ng");
   app.add_option("--daemon", daemon_file, "key=value lines of the daemon run")->required();
   app.add_option("--machine", machine, "Where this ran");
   app.add_option("--out", out_file, "Write the JSON here");
@@ -77,11 +79,15 @@ int main(int argc, char** argv) {
     matrix("BM_PaperMatrixOneThread", "");
     matrix("BM_PaperMatrixAllCores", "_all_cores");
 
-    const auto latency = read_json(latency_file);
-    for (const char* who : {"ours", "cyclictest"})
-      for (const char* k : {"p50_us", "p99_us", "max_us", "cycles"}) r[std::string("latency_") + who + "_" + k] = latency[who][k];
-    r["latency_period_us"] = latency["period_us"];
-    r["latency_p99_ratio"] = latency["p99_ratio"];
+    auto latency = [&](const std::string& file, const std::string& prefix) {
+      const auto l = read_json(file);
+      for (const char* who : {"ours", "cyclictest"})
+        for (const char* k : {"p50_us", "p99_us", "max_us", "cycles"}) r[prefix + who + "_" + k] = l[who][k];
+      r[prefix + "period_us"] = l["period_us"];
+      r[prefix + "p99_ratio"] = l["p99_ratio"];
+    };
+    latency(latency_file, "latency_");
+    if (!loaded_file.empty()) latency(loaded_file, "latency_loaded_");
 
     std::ifstream daemon(daemon_file);
     std::string line;
@@ -114,6 +120,11 @@ int main(int argc, char** argv) {
     row("wakeup latency max, ours", "latency_ours_max_us", "µs", "");
     row("wakeup latency max, cyclictest", "latency_cyclictest_max_us", "µs", "");
     row("p99 ours / cyclictest", "latency_p99_ratio", "", "≤ 1.2");
+    row("under stress-ng: wakeup latency p99, ours", "latency_loaded_ours_p99_us", "µs", "");
+    row("under stress-ng: wakeup latency p99, cyclictest", "latency_loaded_cyclictest_p99_us", "µs", "");
+    row("under stress-ng: wakeup latency max, ours", "latency_loaded_ours_max_us", "µs", "");
+    row("under stress-ng: wakeup latency max, cyclictest", "latency_loaded_cyclictest_max_us", "µs", "");
+    row("under stress-ng: p99 ours / cyclictest", "latency_loaded_p99_ratio", "", "≤ 1.2");
     row("brake-sim, simulated s per wall s, one thread", "sim_realtime_factor", "", "≥ 10,000");
     row("brake-sim --all, simulated s per wall s, every core", "sim_realtime_factor_all_cores", "", "≥ 10,000");
     row("brake-sim --all, whole paper matrix, every core", "matrix_wall_s_all_cores", "s", "< 2 s");
