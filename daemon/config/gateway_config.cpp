@@ -7,23 +7,61 @@ namespace {
 
 constexpr double kKmh = 1 / 3.6;
 
+// Plain numbers, each read into one member: the tables are both the parser
+// and, with the keys read one by one below, the schema.
+template <class Struct>
+struct NumberKey {
+  const char* key;
+  double Struct::*member;
+};
+constexpr NumberKey<control::ControlConfig> kControlNumbers[] = {
+    {"control.lambda_per_s", &control::ControlConfig::lambda_per_s},
+    {"control.delay_s", &control::ControlConfig::delay_s},
+    {"control.dead_zone_mps2", &control::ControlConfig::dead_zone_mps2},
+    {"control.beta_limit_mps2", &control::ControlConfig::beta_limit_mps2},
+    {"control.beta_rate_mps3", &control::ControlConfig::beta_rate_mps3},
+    {"control.slide_hold_s", &control::ControlConfig::slide_hold_s},
+    {"control.slide_slip_mps", &control::ControlConfig::slide_slip_mps},
+    {"control.slide_slip_ratio", &control::ControlConfig::slide_slip_ratio},
+    {"control.ride_through_s", &control::ControlConfig::ride_through_s},
+    {"control.pi_kp", &control::ControlConfig::pi_kp},
+    {"control.pi_ki", &control::ControlConfig::pi_ki},
+    {"control.pi_limit_mps2", &control::ControlConfig::pi_limit_mps2},
+    {"control.measured_decel_tau_s", &control::ControlConfig::measured_decel_tau_s},
+    {"control.reference_decel_limit_mps2", &control::ControlConfig::reference_decel_limit_mps2},
+    {"control.reference_accel_limit_mps2", &control::ControlConfig::reference_accel_limit_mps2}};
+constexpr NumberKey<control::BrakeEquipment> kBrakeNumbers[] = {
+    {"brake.cylinder_area_m2", &control::BrakeEquipment::cylinder_area_m2},
+    {"brake.spring_force_n", &control::BrakeEquipment::spring_force_n},
+    {"brake.brake_ratio", &control::BrakeEquipment::brake_ratio},
+    {"brake.efficiency", &control::BrakeEquipment::efficiency},
+    {"brake.preset_friction_motor", &control::BrakeEquipment::preset_friction_motor},
+    {"brake.preset_friction_trailer", &control::BrakeEquipment::preset_friction_trailer}};
+constexpr NumberKey<control::TrainConfig> kTrainNumbers[] = {
+    {"curves.fast_decel_mps2", &control::TrainConfig::fast_decel_mps2},
+    {"curves.emergency_decel_mps2", &control::TrainConfig::emergency_decel_mps2},
+    {"limits.jerk_limit_mps3", &control::TrainConfig::jerk_limit_mps3},
+    {"limits.design_adhesion", &control::TrainConfig::design_adhesion}};
+
 // The schema: every key the file may have.
 const std::vector<std::string>& known_keys() {
-  static const std::vector<std::string> keys = {
-      "can.interface",
-      "realtime.priority", "realtime.cpu", "realtime.lock_memory",
-      "timeouts.command_ms", "timeouts.feedback_ms", "timeouts.ed_ms",
-      "control.mode", "control.period_ms", "control.lambda_per_s", "control.delay_s", "control.dead_zone_mps2",
-      "control.beta_limit_mps2", "control.beta_rate_mps3", "control.slide_rule", "control.slide_hold_s", "control.slide_slip_mps", "control.slide_slip_ratio", "control.ride_through_s", "control.pi_kp", "control.pi_ki", "control.pi_limit_mps2",
-      "control.measured_decel_tau_s", "control.reference_decel_limit_mps2", "control.reference_accel_limit_mps2",
-      "train.cars[].motor", "train.cars[].tare_mass_kg", "train.cars[].aw3_payload_kg",
-      "train.cars[].rotating_mass_factor",
-      "brake.cylinders_per_bogie", "brake.cylinder_area_m2", "brake.spring_force_n", "brake.brake_ratio",
-      "brake.efficiency", "brake.preset_friction_motor", "brake.preset_friction_trailer",
-      "load.air_spring_aw0_kpa", "load.air_spring_aw3_kpa",
-      "curves.full_service", "curves.fast_decel_mps2", "curves.emergency_decel_mps2", "curves.ed_capability",
-      "limits.max_cylinder_pressure_kpa", "limits.jerk_limit_mps3", "limits.pressure_rate_limit_kpa_per_s",
-      "limits.design_adhesion"};
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> k = {
+        "can.interface",
+        "realtime.priority", "realtime.cpu", "realtime.lock_memory",
+        "timeouts.command_ms", "timeouts.feedback_ms", "timeouts.ed_ms",
+        "control.mode", "control.period_ms", "control.slide_rule",
+        "train.cars[].motor", "train.cars[].tare_mass_kg", "train.cars[].aw3_payload_kg",
+        "train.cars[].rotating_mass_factor",
+        "brake.cylinders_per_bogie",
+        "load.air_spring_aw0_kpa", "load.air_spring_aw3_kpa",
+        "curves.full_service", "curves.ed_capability",
+        "limits.max_cylinder_pressure_kpa", "limits.pressure_rate_limit_kpa_per_s"};
+    for (const auto& n : kControlNumbers) k.emplace_back(n.key);
+    for (const auto& n : kBrakeNumbers) k.emplace_back(n.key);
+    for (const auto& n : kTrainNumbers) k.emplace_back(n.key);
+    return k;
+  }();
   return keys;
 }
 
@@ -71,23 +109,7 @@ GatewayConfig parse_gateway_config(std::string_view toml_text, const std::string
 
   // Ranges here only keep values finite and sane; control::validate() below has the engineering limits.
   auto num = [&](const std::string& key, double fallback) { return r.number(key, fallback, -1e9, 1e9); };
-  const std::pair<const char*, double*> control_numbers[] = {
-      {"control.lambda_per_s", &k.lambda_per_s},
-      {"control.delay_s", &k.delay_s},
-      {"control.dead_zone_mps2", &k.dead_zone_mps2},
-      {"control.beta_limit_mps2", &k.beta_limit_mps2},
-      {"control.beta_rate_mps3", &k.beta_rate_mps3},
-      {"control.slide_hold_s", &k.slide_hold_s},
-      {"control.slide_slip_mps", &k.slide_slip_mps},
-      {"control.slide_slip_ratio", &k.slide_slip_ratio},
-      {"control.ride_through_s", &k.ride_through_s},
-      {"control.pi_kp", &k.pi_kp},
-      {"control.pi_ki", &k.pi_ki},
-      {"control.pi_limit_mps2", &k.pi_limit_mps2},
-      {"control.measured_decel_tau_s", &k.measured_decel_tau_s},
-      {"control.reference_decel_limit_mps2", &k.reference_decel_limit_mps2},
-      {"control.reference_accel_limit_mps2", &k.reference_accel_limit_mps2}};
-  for (const auto& [key, value] : control_numbers) *value = num(key, *value);
+  for (const auto& n : kControlNumbers) k.*n.member = num(n.key, k.*n.member);
   constexpr control::SlideRule kSlideRules[] = {control::SlideRule::hold, control::SlideRule::rise_or_hold};
   k.slide_rule = kSlideRules[r.choice("control.slide_rule", 0, {"hold", "rise_or_hold"})];
 
@@ -107,18 +129,8 @@ GatewayConfig parse_gateway_config(std::string_view toml_text, const std::string
   }
   auto& b = t.brake;
   b.cylinders_per_bogie = static_cast<int>(r.integer("brake.cylinders_per_bogie", b.cylinders_per_bogie, 1, 8));
-  const std::pair<const char*, double*> brake_numbers[] = {
-      {"brake.cylinder_area_m2", &b.cylinder_area_m2},
-      {"brake.spring_force_n", &b.spring_force_n},
-      {"brake.brake_ratio", &b.brake_ratio},
-      {"brake.efficiency", &b.efficiency},
-      {"brake.preset_friction_motor", &b.preset_friction_motor},
-      {"brake.preset_friction_trailer", &b.preset_friction_trailer},
-      {"curves.fast_decel_mps2", &t.fast_decel_mps2},
-      {"curves.emergency_decel_mps2", &t.emergency_decel_mps2},
-      {"limits.jerk_limit_mps3", &t.jerk_limit_mps3},
-      {"limits.design_adhesion", &t.design_adhesion}};
-  for (const auto& [key, value] : brake_numbers) *value = num(key, *value);
+  for (const auto& n : kBrakeNumbers) b.*n.member = num(n.key, b.*n.member);
+  for (const auto& n : kTrainNumbers) t.*n.member = num(n.key, t.*n.member);
   t.load.air_spring_aw0_pa = num("load.air_spring_aw0_kpa", t.load.air_spring_aw0_pa * 1e-3) * 1e3;
   t.load.air_spring_aw3_pa = num("load.air_spring_aw3_kpa", t.load.air_spring_aw3_pa * 1e-3) * 1e3;
   t.full_service_decel = curve(r, "curves.full_service", t.full_service_decel, 1, 2.0);

@@ -38,6 +38,56 @@ TEST(GatewayConfig, ShippedDefaultIsValidAndIsThePaperTrain) {
   }
 }
 
+// Each number lands in its own member: every key set to a value of its own,
+// none equal to the default it replaces.
+TEST(GatewayConfig, EveryNumberIsReadIntoItsOwnMember) {
+  const auto g = bcf::parse_gateway_config(R"([control]
+lambda_per_s = 1.1
+delay_s = 4.2
+dead_zone_mps2 = 0.06
+beta_limit_mps2 = 0.9
+beta_rate_mps3 = 0.3
+slide_hold_s = 1.2
+slide_slip_mps = 0.35
+slide_slip_ratio = 0.03
+ride_through_s = 0.4
+pi_kp = 0.55
+pi_ki = 0.45
+pi_limit_mps2 = 0.8
+measured_decel_tau_s = 0.25
+reference_decel_limit_mps2 = 2.1
+reference_accel_limit_mps2 = 1.6
+[brake]
+cylinder_area_m2 = 0.026
+spring_force_n = 1600
+brake_ratio = 2.6
+efficiency = 0.88
+preset_friction_motor = 0.33
+preset_friction_trailer = 0.37
+[curves]
+fast_decel_mps2 = 1.25
+emergency_decel_mps2 = 1.3
+[limits]
+jerk_limit_mps3 = 1.1
+design_adhesion = 0.17
+)", "gw.toml");
+  const auto& k = g.control.control;
+  const std::pair<double, double> control[] = {
+      {k.lambda_per_s, 1.1}, {k.delay_s, 4.2}, {k.dead_zone_mps2, 0.06}, {k.beta_limit_mps2, 0.9},
+      {k.beta_rate_mps3, 0.3}, {k.slide_hold_s, 1.2}, {k.slide_slip_mps, 0.35}, {k.slide_slip_ratio, 0.03},
+      {k.ride_through_s, 0.4}, {k.pi_kp, 0.55}, {k.pi_ki, 0.45}, {k.pi_limit_mps2, 0.8},
+      {k.measured_decel_tau_s, 0.25}, {k.reference_decel_limit_mps2, 2.1}, {k.reference_accel_limit_mps2, 1.6}};
+  for (std::size_t i = 0; i < std::size(control); ++i)
+    EXPECT_DOUBLE_EQ(control[i].first, control[i].second) << "[control] key #" << i + 1;
+  const auto& t = g.control.train;
+  const std::pair<double, double> train[] = {
+      {t.brake.cylinder_area_m2, 0.026}, {t.brake.spring_force_n, 1600}, {t.brake.brake_ratio, 2.6},
+      {t.brake.efficiency, 0.88}, {t.brake.preset_friction_motor, 0.33}, {t.brake.preset_friction_trailer, 0.37},
+      {t.fast_decel_mps2, 1.25}, {t.emergency_decel_mps2, 1.3}, {t.jerk_limit_mps3, 1.1}, {t.design_adhesion, 0.17}};
+  for (std::size_t i = 0; i < std::size(train); ++i)
+    EXPECT_DOUBLE_EQ(train[i].first, train[i].second) << "key #" << i + 1 << " of [brake], [curves], [limits]";
+}
+
 TEST(GatewayConfig, AnEmptyFileIsThePaperTrain) {
   const auto g = bcf::parse_gateway_config("", "gw.toml");
   EXPECT_EQ(g.control.train.car_count, 2u);
