@@ -14,8 +14,6 @@ namespace bp = brake::proto;
 using socketcan::ReceiveResult;
 using socketcan::SendResult;
 
-constexpr double kReopenIntervalS = 0.1;
-
 // Kernel filters: only the gateway's inputs reach the socket.
 std::vector<socketcan::Filter> input_filters() {
   std::vector<socketcan::Filter> filters;
@@ -83,17 +81,16 @@ void GatewayService::on_receive(const socketcan::Received& r, ReceiveResult resu
                   gateway_.health().counters().bus_errors, held);
       break;
     }
-    case ReceiveResult::network_down: interface_lost(now); break;
+    case ReceiveResult::network_down: interface_lost(); break;
     case ReceiveResult::error:
     case ReceiveResult::none: break;
   }
 }
 
-void GatewayService::interface_lost(double now_s) {
+void GatewayService::interface_lost() {
   if (!channel_.up()) return;
   channel_.mark_down();
   gateway_.health().interface_down();
-  last_reopen_try_s_ = now_s;
   log_.error("CAN interface {} is down; control continues, outputs are held back until it is up", channel_.interface());
 }
 
@@ -110,7 +107,7 @@ void GatewayService::send(std::span<const proto::Frame> frames, double now_s) {
                     frame.id, gateway_.health().counters().tx_dropped);
         break;
       }
-      case SendResult::network_down: interface_lost(now_s); return;
+      case SendResult::network_down: interface_lost(); return;
       case SendResult::error: {
         unsigned long held = 0;
         if (tx_log_.allow(now_s, held))
@@ -125,12 +122,9 @@ void GatewayService::on_period(const runtime::Tick& tick) {
   const double now = tick.woke_s();
   ++periods_;
   if (tick.expirations > 1) gateway_.health().overrun(tick.expirations - 1, now);
-  if (!channel_.up() && now - last_reopen_try_s_ >= kReopenIntervalS) {
-    last_reopen_try_s_ = now;
-    if (channel_.try_reopen()) {
-      gateway_.health().interface_up(true);
-      log_.info("CAN interface {} is up again; socket reopened", channel_.interface());
-    }
+  if (!channel_.up() && channel_.try_reopen(now)) {
+    gateway_.health().interface_up(true);
+    log_.info("CAN interface {} is up again; socket reopened", channel_.interface());
   }
   channel_.drain();  // the newest inputs, also those the async read has not reached yet
   const auto frames = gateway_.step(now);

@@ -34,7 +34,7 @@ class GatewayService {
   void on_receive(const socketcan::Received& received, socketcan::ReceiveResult result);
   void on_period(const runtime::Tick& tick);
   void send(std::span<const proto::Frame> frames, double now_s);
-  void interface_lost(double now_s);
+  void interface_lost();
   void report(double now_s);
 
   const config::GatewayConfig& config_;
@@ -47,7 +47,6 @@ class GatewayService {
   std::uint64_t periods_ = 0;
   bool ready_ = false;
   long allocations_at_ready_ = 0;
-  double last_reopen_try_s_ = 0;
   // Fault reporting.
   std::uint16_t logged_flags_ = 0, previous_flags_ = 0, risen_since_log_ = 0;
   unsigned long onsets_since_log_ = 0;

@@ -69,8 +69,10 @@ void CanChannel::mark_down() noexcept {
   socket_.reset();
 }
 
-bool CanChannel::try_reopen() noexcept {
+bool CanChannel::try_reopen(double now_s) noexcept {
   if (socket_) return true;
+  if (now_s - last_reopen_try_s_ < kReopenIntervalS) return false;
+  last_reopen_try_s_ = now_s;
   try {
     open();
   } catch (const std::system_error& e) {

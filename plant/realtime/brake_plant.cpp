@@ -101,7 +101,7 @@ class PlantRun {
     for (const auto& frame : bus_.frames(model_, braking)) {
       if (channel_.send(frame) == brake::socketcan::SendResult::network_down && channel_.up()) channel_.mark_down();
     }
-    if (!channel_.up()) channel_.try_reopen();
+    if (!channel_.up()) channel_.try_reopen(now);
   }
 
   brake::control::Config config_;

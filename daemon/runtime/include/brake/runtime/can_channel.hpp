@@ -32,8 +32,11 @@ class CanChannel {
   socketcan::SendResult send(const proto::Frame& frame) noexcept;
 
   bool up() const noexcept { return socket_ != nullptr; }
-  // While down: tries to reopen; true when the channel is up again.
-  bool try_reopen() noexcept;
+  // While down: tries to reopen, at most once per kReopenIntervalS of
+  // `now_s` (a missing interface is polled, not spun on, and each try
+  // allocates); true when the channel is up again.
+  bool try_reopen(double now_s) noexcept;
+  static constexpr double kReopenIntervalS = 0.1;
   // Closes the socket after the interface was reported down.
   void mark_down() noexcept;
   const std::string& interface() const noexcept { return interface_; }
@@ -51,6 +54,7 @@ class CanChannel {
   std::optional<boost::asio::posix::stream_descriptor> descriptor_;
   FrameHandler on_frame_;
   int last_errno_ = 0;
+  double last_reopen_try_s_ = -1e300;
 };
 
 }  // namespace brake::runtime
