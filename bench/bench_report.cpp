@@ -43,15 +43,21 @@ int main(int argc, char** argv) {
   try {
     nlohmann::json r;
     r["machine"] = machine;
-    // Medians of Google Benchmark's repetitions, as "BM_Name/arg_median".
-    std::map<std::string, nlohmann::json> median;
+    // The fastest of Google Benchmark's repetitions: on a shared host, other
+    // guests only ever add time, and the median still moved by 1.6x between
+    // runs here.
+    std::map<std::string, nlohmann::json> fastest;
     for (const auto& file : cycle_files) {
       const auto results = read_json(file);  // named: a range-for over read_json(file)[...] would dangle
-      for (const auto& b : results["benchmarks"])
-        if (b.value("aggregate_name", "") == "median") median[b["run_name"].get<std::string>()] = b;
+      for (const auto& b : results["benchmarks"]) {
+        if (b.value("run_type", "") != "iteration") continue;
+        const auto name = b["run_name"].get<std::string>();
+        if (!fastest.count(name) || b["real_time"].get<double>() < fastest[name]["real_time"].get<double>())
+          fastest[name] = b;
+      }
     }
     auto ns = [&](const std::string& name) {
-      const auto& b = median.at(name);
+      const auto& b = fastest.at(name);
       return to_ns(b["real_time"].get<double>(), b["time_unit"].get<std::string>());
     };
     r["codec_frame_set_2car_ns"] = ns("BM_CodecFrameSet/2");
@@ -71,7 +77,7 @@ int main(int argc, char** argv) {
     r["cycle_ns_per_added_car"] = cov / var_x;
     r["cycle_linear_fit_r2"] = var_y > 0 ? cov * cov / (var_x * var_y) : 1.0;
     auto matrix = [&](const std::string& name, const std::string& suffix) {
-      const auto& b = median.at(name + "/iterations:3/real_time");
+      const auto& b = fastest.at(name + "/iterations:3/real_time");
       r["matrix_wall_s" + suffix] = to_ns(b["real_time"].get<double>(), b["time_unit"].get<std::string>()) * 1e-9;
       r["sim_realtime_factor" + suffix] = b["simulated_s_per_s"].get<double>();
       r["sim_threads" + suffix] = b["threads"].get<double>();
