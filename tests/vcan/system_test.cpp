@@ -16,7 +16,9 @@ class ClosedLoop : public System, public ::testing::WithParamInterface<const cha
 
 TEST_P(ClosedLoop, Friction05AgreesWithBrakeSimAndTheWholeCandumpDecodesWithoutE2eErrors) {
   const std::string mode = GetParam();
-  Process dump({"candump", "-L", kIface}, tmp("candump-" + mode));
+  // 4 MiB of receive buffer: a recorder starved by a busy host must not drop
+  // frames, which would show as skipped counters that the daemon never sent.
+  Process dump({"candump", "-L", "-r", "4194304", kIface}, tmp("candump-" + mode));
   std::this_thread::sleep_for(200ms);
   auto gw = gatewayd(mode, "gatewayd-" + mode);
   std::this_thread::sleep_for(500ms);
