@@ -20,6 +20,12 @@ std::vector<bp::Decoded> decoded(const std::vector<Seen>& frames, std::uint32_t 
 }
 
 double health(const bp::Decoded& d, bp::gateway_health::Signal s) { return d.values[s]; }
+// A counter in full, from the daemon's exit line ("..., rejected frames 517, ..."):
+// the wire's counters wrap at 256, and a flood's count can land on 0 mod 256.
+std::uint64_t exit_count(const std::string& log, const std::string& name) {
+  const auto at = log.rfind(name + " ");
+  return at == std::string::npos ? 0 : std::stoull(log.substr(at + name.size() + 1));
+}
 bool flag(const bp::Decoded& health_frame, bp::FaultBit bit) {
   return static_cast<unsigned>(health_frame.values[bp::gateway_health::fault_flags]) & bit;
 }
@@ -103,7 +109,7 @@ TEST_F(FaultInjection, ARandomFloodAtFullRateKeepsThePeriodAndTheRealSendersCoun
   const auto h = decoded(frames_, 0x501, before);
   const auto s = decoded(frames_, 0x500, before);
   ASSERT_FALSE(h.empty());
-  EXPECT_GT(health(h.back(), bp::gateway_health::rejected_frames), 0) << "random frames in our families are rejected";
+  EXPECT_GT(exit_count(gw_->err(), "rejected frames"), 0u) << "random frames in our families are rejected\n" << gw_->err();
   // The loop kept its period: the gateway's status frames kept coming at 10 ms.
   std::size_t status_in_flood = 0;
   for (std::size_t i = before; i < after; ++i) status_in_flood += frames_[i].frame.id == 0x500;
