@@ -20,12 +20,6 @@ std::vector<bp::Decoded> decoded(const std::vector<Seen>& frames, std::uint32_t 
 }
 
 double health(const bp::Decoded& d, bp::gateway_health::Signal s) { return d.values[s]; }
-// A counter in full, from the daemon's exit line ("..., rejected frames 517, ..."):
-// the wire's counters wrap at 256, and a flood's count can land on 0 mod 256.
-std::uint64_t exit_count(const std::string& log, const std::string& name) {
-  const auto at = log.rfind(name + " ");
-  return at == std::string::npos ? 0 : std::stoull(log.substr(at + name.size() + 1));
-}
 bool flag(const bp::Decoded& health_frame, bp::FaultBit bit) {
   return static_cast<unsigned>(health_frame.values[bp::gateway_health::fault_flags]) & bit;
 }

@@ -29,6 +29,13 @@ inline const std::string kConfig = BRAKE_SOURCE_DIR "/systemd/brake-gateway.toml
 
 inline std::string tmp(const std::string& name) { return "/tmp/system-test-" + name; }
 
+// A counter in full, from the daemon's exit line ("..., rejected frames 517,
+// ..."): the wire's counters wrap at 256, so 512 reads as 0 there.
+inline std::uint64_t exit_count(const std::string& log, const std::string& name) {
+  const auto at = log.rfind(name + " ");
+  return at == std::string::npos ? 0 : std::stoull(log.substr(at + name.size() + 1));
+}
+
 inline void run(const std::string& command) { ASSERT_EQ(std::system(command.c_str()), 0) << command; }
 
 inline Process gatewayd(const std::string& mode, const std::string& name, std::vector<std::string> env = {}) {

@@ -250,12 +250,12 @@ TEST_F(System, AFullTransmitQueueDropsFramesInsteadOfBlockingTheLoop) {
   }
   ASSERT_FALSE(health.empty());
   // About 100 periods of 4 frames were offered while blocked, 10 frames fitted.
-  EXPECT_GT(health.back().values[bp::gateway_health::tx_dropped], 100);
+  EXPECT_GT(exit_count(gw.err(), "dropped frames"), 100u) << gw.err();
   EXPECT_TRUE(static_cast<unsigned>(health.front().values[bp::gateway_health::fault_flags]) & bp::fault_tx_dropped);
   // The loop kept its period: a loop blocked in send would have overrun about
   // 100 periods; under TCG a few late periods happen anyway (3 seen once).
   // And the status frames came every 10 ms once released.
-  EXPECT_LE(health.back().values[bp::gateway_health::overruns], 10);
+  EXPECT_LE(exit_count(gw.err(), "overruns"), 10u) << gw.err();
   EXPECT_GE(status_after, 50u);  // about 100
   EXPECT_NE(gw.err().find("transmit queue of vcan0 full"), std::string::npos) << gw.err();
 }
