@@ -104,8 +104,8 @@ class Controller {
   ReferenceSpeed reference_;
   bool estimating_ = false;
   double braking_time_s_ = 0;
-  double gap_s_ = 0;
-  double applied_beta_ = 0;  // beta_hat_final after beta_rate_mps3  // how long the feedback has been unusable while braking
+  double gap_s_ = 0;         // how long the feedback has been unusable while braking
+  double applied_beta_ = 0;  // beta_hat_final after beta_rate_mps3
   double beta_hat_ = 0;
   double since_slide_s_ = 1e9;
   double beta_final_ = 0;
