@@ -3,9 +3,7 @@
 // it, and brake-sim's throughput on the paper's matrix.
 #include <benchmark/benchmark.h>
 
-#include <algorithm>
 #include <array>
-#include <thread>
 #include <vector>
 
 #include "brake/gateway/gateway.hpp"
@@ -117,7 +115,7 @@ void paper_matrix(benchmark::State& state, unsigned threads) {
 void BM_PaperMatrixOneThread(benchmark::State& state) { paper_matrix(state, 1); }
 // What brake-sim --all does: one run per core at a time.
 void BM_PaperMatrixAllCores(benchmark::State& state) {
-  paper_matrix(state, std::max(1u, std::thread::hardware_concurrency()));
+  paper_matrix(state, bpl::matrix_threads());
 }
 
 }  // namespace

@@ -10,6 +10,7 @@ namespace {
 
 using control::kBogiesPerCar;
 using control::kGravity;
+constexpr std::size_t kAxlesPerCar = kBogiesPerCar * kAxlesPerBogie;
 
 // Sensor models (sources in README, "Plant"):
 constexpr double kSpeedNoiseMps = 0.003;      // pulse-generator jitter at 10 ms
@@ -36,7 +37,6 @@ const control::Curve& ed_physical_limit() {
 TrainModel::TrainModel(const control::TrainConfig& train, const Scenario& scenario)
     : train_(train), scenario_(scenario), noise_(scenario.seed), ed_lag_gain_(1 - std::exp(-kStep / kEdTauS)) {
   speed_ = scenario.initial_speed_mps;
-  constexpr double kAxlesPerCar = kBogiesPerCar * kAxlesPerBogie;
   for (std::size_t c = 0; c < train_.car_count; ++c) {
     const auto& car = train_.cars[c];
     const double mass_kg = car.tare_mass_kg + scenario.load_fraction * car.aw3_payload_kg;
@@ -94,7 +94,6 @@ void TrainModel::step(const Targets& targets) noexcept {
   for (std::size_t c = 0; c < train_.car_count; ++c) {
     double target = 0;
     if (train_.cars[c].motor && scenario_.ed_enabled && !backup) {
-      constexpr std::size_t kAxlesPerCar = kBogiesPerCar * kAxlesPerBogie;
       bool car_slides = false;
       for (std::size_t a = c * kAxlesPerCar; a < (c + 1) * kAxlesPerCar; ++a) car_slides = car_slides || axles_[a].sliding;
       target = car_slides ? 0.0 : std::min(targets.ed_request_n[c], ed_limit_n);

@@ -8,7 +8,6 @@
 #include <iostream>
 #include <fstream>
 #include <map>
-#include <thread>
 
 #include "brake/plant/lockstep.hpp"
 #include "matrix.hpp"
@@ -61,7 +60,7 @@ int run_all(const std::filesystem::path& dir, bool json, const std::string& plot
   std::vector<bpl::Scenario> scenarios;
   for (const auto name : bpl::kPaperMatrix) scenarios.push_back(bpl::find_scenario(std::string(name), dir));
   const bool plot = !plot_dir.empty();
-  if (jobs == 0) jobs = std::max(1u, std::thread::hardware_concurrency());
+  jobs = bpl::matrix_threads(jobs);
   const auto start = std::chrono::steady_clock::now();
   const auto rows = bpl::run_matrix(scenarios, config, plot, jobs);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

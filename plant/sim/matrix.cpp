@@ -10,6 +10,10 @@
 
 namespace brake::plant {
 
+unsigned matrix_threads(unsigned requested) noexcept {
+  return requested ? requested : std::max(1u, std::thread::hardware_concurrency());
+}
+
 std::vector<MatrixRow> run_matrix(const std::vector<Scenario>& scenarios, const control::Config& config,
                                   bool keep_trace, unsigned threads) {
   std::vector<MatrixRow> rows(scenarios.size());
@@ -34,7 +38,7 @@ std::vector<MatrixRow> run_matrix(const std::vector<Scenario>& scenarios, const 
       }
     }
   };
-  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  threads = matrix_threads(threads);
   {
     std::vector<std::jthread> helpers;
     for (unsigned t = 1; t < threads && t < runs; ++t) helpers.emplace_back(worker);

@@ -14,7 +14,10 @@ struct MatrixRow {
   RunResult decel, nominal;
 };
 
-// One row per scenario, in the order given; `threads` 0 means one per core.
+// How many threads run_matrix uses when asked for `requested`: 0 means one per core.
+unsigned matrix_threads(unsigned requested = 0) noexcept;
+
+// One row per scenario, in the order given, on matrix_threads(threads) threads.
 std::vector<MatrixRow> run_matrix(const std::vector<Scenario>& scenarios, const control::Config& config,
                                   bool keep_trace, unsigned threads = 0);
 
