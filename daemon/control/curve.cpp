@@ -14,19 +14,16 @@ bool Curve::assign(std::span<const Point> points) {
     if (!(points[i].x > points[i - 1].x)) return false;
   size_ = points.size();
   for (std::size_t i = 0; i < size_; ++i) points_[i] = points[i];
+  for (std::size_t i = 1; i < size_; ++i)
+    slopes_[i] = (points_[i].y - points_[i - 1].y) / (points_[i].x - points_[i - 1].x);
   return true;
 }
 
 double Curve::operator()(double x) const noexcept {
   if (size_ == 0) return 0.0;
   if (x <= points_[0].x) return points_[0].y;
-  for (std::size_t i = 1; i < size_; ++i) {
-    if (x <= points_[i].x) {
-      const auto& a = points_[i - 1];
-      const auto& b = points_[i];
-      return a.y + (b.y - a.y) * (x - a.x) / (b.x - a.x);
-    }
-  }
+  for (std::size_t i = 1; i < size_; ++i)
+    if (x <= points_[i].x) return points_[i - 1].y + slopes_[i] * (x - points_[i - 1].x);
   return points_[size_ - 1].y;
 }
 

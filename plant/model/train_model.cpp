@@ -45,6 +45,7 @@ TrainModel::TrainModel(const control::TrainConfig& train, const Scenario& scenar
     axle_normal_force_n_[c] = mass_kg * kGravity / kAxlesPerCar;
     axle_rotating_mass_kg_[c] = mass_kg * car.rotating_mass_factor / kAxlesPerCar;
   }
+  decel_per_force_ = 1 / mass_equivalent_kg_;
   for (auto& a : axles_) a.speed_mps = speed_;
   target_decel_ = demanded_decel_mps2();
   update_sensors();
@@ -148,7 +149,7 @@ void TrainModel::step(const Targets& targets) noexcept {
   const double slope = scenario_.gradient_per_mille(position_) / 1000;
   const double gradient = mass_static_kg_ * kGravity * slope / std::sqrt(1 + slope * slope);  // sin(atan(slope))
   if (speed_ > 0) {
-    decel_ = (braking_force + resistance + gradient) / mass_equivalent_kg_;
+    decel_ = (braking_force + resistance + gradient) * decel_per_force_;
     const double next = std::max(0.0, speed_ - decel_ * dt);
     position_ += 0.5 * (speed_ + next) * dt;
     speed_ = next;

@@ -25,6 +25,21 @@ TEST(Curve, RejectsNonIncreasingPointsAndTooManyPoints) {
   EXPECT_FALSE(c.assign(many));
 }
 
+TEST(Curve, InterpolatesEachSegmentOnItsOwnSlopeAndARejectedTableChangesNothing) {
+  bc::Curve c{{0, 0}, {10, 100}, {20, 50}};
+  EXPECT_DOUBLE_EQ(c(5), 50);
+  EXPECT_DOUBLE_EQ(c(15), 75);
+  EXPECT_DOUBLE_EQ(c(-1), 0);
+  EXPECT_DOUBLE_EQ(c(30), 50);
+  const bc::Curve::Point bad[] = {{0, 1}, {0, 2}};
+  EXPECT_FALSE(c.assign(bad));
+  EXPECT_DOUBLE_EQ(c(15), 75);
+  const bc::Curve::Point fewer[] = {{0, 10}, {4, 30}};
+  ASSERT_TRUE(c.assign(fewer));
+  EXPECT_DOUBLE_EQ(c(1), 15);
+  EXPECT_DOUBLE_EQ(c(10), 30);
+}
+
 TEST(Config, PaperTrainIsValidAndBadValuesAreNamed) {
   auto config = bc::paper_test_train();
   EXPECT_TRUE(bc::validate(config).empty());

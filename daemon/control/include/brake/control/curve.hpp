@@ -27,6 +27,10 @@ class Curve {
 
  private:
   std::array<Point, kMaxPoints> points_{};
+  // slopes_[i]: dy/dx from point i-1 to point i, once per assign(): the
+  // plant looks curves up every simulated millisecond, and a division is
+  // the longest step on its critical path.
+  std::array<double, kMaxPoints> slopes_{};
   std::size_t size_ = 0;
 };
 

@@ -86,6 +86,7 @@ class TrainModel {
   std::array<double, kMaxCars> axle_normal_force_n_{};
   std::array<double, kMaxCars> axle_rotating_mass_kg_{};
   double mass_equivalent_kg_ = 0;
+  double decel_per_force_ = 0;  // 1 / mass_equivalent_kg_: a multiply on every step's critical path
   double mass_static_kg_ = 0;
   std::array<BrakeCylinder, kMaxBogies> cylinders_;
   std::array<Axle, kMaxBogies * kAxlesPerBogie> axles_{};
