@@ -16,6 +16,7 @@ brake_packages=(
 # The sanitizer and fuzzing build (scripts/test, scripts/fuzz).
 sanitize_packages=(clang libclang-rt-14-dev)
 sanitize_dir=${SANITIZE_BUILD_DIR:-$project/build-sanitize}
+tsan_dir=${TSAN_BUILD_DIR:-$project/build-tsan}
 
 install_missing() {
   local missing=() p
@@ -49,4 +50,12 @@ build_sanitize() {
     -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" >/dev/null
   cmake --build "$sanitize_dir" -j "$(nproc)" --target unit_tests scenario_tests \
     brakectl frame_fuzz candump_fuzz config_fuzz scenario_fuzz
+}
+
+# clang with ThreadSanitizer for the one multi-threaded code, brake-sim
+# --all's matrix: only the scenario tests are built.
+build_thread_sanitize() {
+  CC=clang CXX=clang++ cmake -S "$project" -B "$tsan_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBRAKE_LTO=OFF \
+    -DCMAKE_CXX_FLAGS="-fsanitize=thread" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=thread" >/dev/null
+  cmake --build "$tsan_dir" -j "$(nproc)" --target scenario_tests
 }

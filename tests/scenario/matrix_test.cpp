@@ -9,6 +9,7 @@
 #include "brake/plant/lockstep.hpp"
 #include "matrix.hpp"
 #include "paper_figures.hpp"
+#include "report.hpp"
 
 namespace bc = brake::control;
 namespace bpl = brake::plant;
@@ -93,5 +94,28 @@ TEST(Table4, ValveActionsPerKindOfTestRiseNoMoreThanThePapersRates) {
   for (const auto& kind : table) {
     EXPECT_GT(kind.nominal, 5 * 150u) << kind.kind;  // the loop does act: some 200 openings per stop
     EXPECT_LE(kind.rate(), kind.paper_rate) << kind.kind << ": " << kind.decel << " against " << kind.nominal;
+  }
+}
+
+// brake-sim --all's table may not depend on --jobs: each run is a model of
+// its own, and row i holds scenario i's two runs whichever threads took them.
+// Under ThreadSanitizer (scripts/test), four threads race for six runs.
+TEST(Matrix, EveryRowIsItsScenariosOwnRunsOnOneThreadAndOnFour) {
+  std::vector<bpl::Scenario> scenarios;
+  for (const char* name : {"friction-0.5", "ato-1", "antiskid-low-adhesion"})
+    scenarios.push_back(bpl::find_scenario(name, BRAKE_SOURCE_DIR "/plant/scenarios"));
+  const auto config = bc::paper_test_train();
+  for (unsigned threads : {1u, 4u}) {
+    const auto rows = bpl::run_matrix(scenarios, config, false, threads);
+    ASSERT_EQ(rows.size(), scenarios.size());
+    for (std::size_t i = 0; i < scenarios.size(); ++i) {
+      const auto& s = scenarios[i];
+      EXPECT_EQ(bpl::metrics_json(s.name, "decel", rows[i].decel.metrics),
+                bpl::metrics_json(s.name, "decel", bpl::run_lockstep(s, bc::Mode::decel, config).metrics))
+          << threads << " threads";
+      EXPECT_EQ(bpl::metrics_json(s.name, "nominal", rows[i].nominal.metrics),
+                bpl::metrics_json(s.name, "nominal", bpl::run_lockstep(s, bc::Mode::nominal, config).metrics))
+          << threads << " threads";
+    }
   }
 }
