@@ -76,6 +76,15 @@ int main(int argc, char** argv) {
     const double n = kCars, cov = sxy - sx * sy / n, var_x = sxx - sx * sx / n, var_y = syy - sy * sy / n;
     r["cycle_ns_per_added_car"] = cov / var_x;
     r["cycle_linear_fit_r2"] = var_y > 0 ? cov * cov / (var_x * var_y) : 1.0;
+    r["plant_step_2car_ns"] = ns("BM_PlantStep/2");
+    r["plant_step_8car_ns"] = ns("BM_PlantStep/8");
+    // One of brake-sim's 10 ms periods for the paper's 2-car train, from its
+    // parts: the gateway's cycle, the train side's frames through the codec
+    // (encoding the inputs, decoding the outputs: about one frame set) and ten
+    // 1 ms plant steps. 10,000x real time leaves 1 us for all of it.
+    const double period_ns = ns("BM_GatewayCycle/2") + ns("BM_CodecFrameSet/2") + 10 * ns("BM_PlantStep/2");
+    r["sim_period_from_parts_ns"] = period_ns;
+    r["sim_realtime_factor_from_parts"] = 10e6 / period_ns;
     auto matrix = [&](const std::string& name, const std::string& suffix) {
       const auto& b = fastest.at(name + "/iterations:3/real_time");
       r["matrix_wall_s" + suffix] = to_ns(b["real_time"].get<double>(), b["time_unit"].get<std::string>()) * 1e-9;
@@ -87,10 +96,11 @@ int main(int argc, char** argv) {
 
     auto latency = [&](const std::string& file, const std::string& prefix) {
       const auto l = read_json(file);
-      for (const char* who : {"ours", "cyclictest"})
+      for (const char* who : {"ours", "cyclictest", "clock_nanosleep_here"})
         for (const char* k : {"p50_us", "p99_us", "max_us", "cycles"}) r[prefix + who + "_" + k] = l[who][k];
-      r[prefix + "period_us"] = l["period_us"];
-      r[prefix + "p99_ratio"] = l["p99_ratio"];
+      for (const char* k : {"period_us", "p99_ratio", "p99_ratio_ours_to_clock_nanosleep_here",
+                            "p99_ratio_clock_nanosleep_here_to_cyclictest"})
+        r[prefix + k] = l[k];
     };
     latency(latency_file, "latency_");
     if (!loaded_file.empty()) latency(loaded_file, "latency_loaded_");
@@ -125,12 +135,24 @@ int main(int argc, char** argv) {
     row("wakeup latency p99, cyclictest", "latency_cyclictest_p99_us", "µs", "");
     row("wakeup latency max, ours", "latency_ours_max_us", "µs", "");
     row("wakeup latency max, cyclictest", "latency_cyclictest_max_us", "µs", "");
+    row("wakeup latency p50, cyclictest's loop in our process", "latency_clock_nanosleep_here_p50_us", "µs", "");
+    row("wakeup latency p99, cyclictest's loop in our process", "latency_clock_nanosleep_here_p99_us", "µs", "");
     row("p99 ours / cyclictest", "latency_p99_ratio", "", "≤ 1.2");
+    row("p99 ours / cyclictest's loop in our process", "latency_p99_ratio_ours_to_clock_nanosleep_here", "", "");
+    row("control: p99 cyclictest's loop in our process / cyclictest", "latency_p99_ratio_clock_nanosleep_here_to_cyclictest",
+        "", "");
     row("under stress-ng: wakeup latency p99, ours", "latency_loaded_ours_p99_us", "µs", "");
     row("under stress-ng: wakeup latency p99, cyclictest", "latency_loaded_cyclictest_p99_us", "µs", "");
     row("under stress-ng: wakeup latency max, ours", "latency_loaded_ours_max_us", "µs", "");
     row("under stress-ng: wakeup latency max, cyclictest", "latency_loaded_cyclictest_max_us", "µs", "");
     row("under stress-ng: p99 ours / cyclictest", "latency_loaded_p99_ratio", "", "≤ 1.2");
+    row("under stress-ng: control, p99 cyclictest's loop in our process / cyclictest",
+        "latency_loaded_p99_ratio_clock_nanosleep_here_to_cyclictest", "", "");
+    row("train model, one 1 ms step, 2 cars", "plant_step_2car_ns", "µs", "", 1e-3);
+    row("train model, one 1 ms step, 8 cars", "plant_step_8car_ns", "µs", "", 1e-3);
+    row("brake-sim's 10 ms period from its parts (2 cars: cycle + codec + 10 steps)", "sim_period_from_parts_ns", "µs",
+        "≤ 1 µs for 10,000×", 1e-3);
+    row("brake-sim, simulated s per wall s those parts allow", "sim_realtime_factor_from_parts", "", "");
     row("brake-sim, simulated s per wall s, one thread", "sim_realtime_factor", "", "≥ 10,000");
     row("brake-sim --all, simulated s per wall s, every core", "sim_realtime_factor_all_cores", "", "≥ 10,000");
     row("brake-sim --all, whole paper matrix, every core", "matrix_wall_s_all_cores", "s", "< 2 s");

@@ -95,6 +95,28 @@ void BM_GatewayCycle(benchmark::State& state) {
   if (gateway.inputs().rejections().total() != 0) state.SkipWithError("inputs were rejected: the cycle is not the real one");
 }
 
+// The train model's 1 ms step under full service, targets fresh: ten of
+// them per control period are brake-sim's other share of a period.
+void BM_PlantStep(benchmark::State& state) {
+  const auto config = brake::bench::train_of(static_cast<std::size_t>(state.range(0)));
+  const bpl::Scenario scenario;
+  const bpl::TrainModel braking(config.train, scenario);
+  bpl::Targets targets;
+  targets.fresh = true;
+  targets.pressure_pa.fill(250e3);
+  bpl::TrainModel model = braking;
+  long steps = 0;
+  for (auto _ : state) {
+    model.step(targets);
+    // Back to 140 km/h every 10 simulated seconds, long before the train stops.
+    if (++steps == 10'000) {
+      steps = 0;
+      model = braking;
+    }
+  }
+  benchmark::DoNotOptimize(model.speed_mps());
+}
+
 // brake-sim --all: both modes of every paper scenario, in lockstep, on
 // `threads` threads.
 void paper_matrix(benchmark::State& state, unsigned threads) {
@@ -123,6 +145,7 @@ void BM_PaperMatrixAllCores(benchmark::State& state) {
 BENCHMARK(BM_CodecFrameSet)->Arg(2)->Arg(8);
 BENCHMARK(BM_ControlStep)->Arg(2)->Arg(8);
 BENCHMARK(BM_GatewayCycle)->DenseRange(1, 8);
+BENCHMARK(BM_PlantStep)->Arg(2)->Arg(8);
 BENCHMARK(BM_PaperMatrixOneThread)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
 BENCHMARK(BM_PaperMatrixAllCores)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
 BENCHMARK_MAIN();
