@@ -55,8 +55,7 @@ void bare_clock_nanosleep(long period_us, long cycles, Histogram& histogram) {
   std::int64_t deadline_ns = rt::monotonic_ns() + period_ns;
   for (long c = 0; c < cycles; ++c, deadline_ns += period_ns) {
     const timespec deadline{static_cast<time_t>(deadline_ns / 1'000'000'000), static_cast<long>(deadline_ns % 1'000'000'000)};
-    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr) == EINTR) {
-    }
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr) == EINTR) continue;
     const auto us = static_cast<std::size_t>(std::max<std::int64_t>(0, rt::monotonic_ns() - deadline_ns) / 1000);
     ++histogram[std::min(us, kHistogramMaxUs)];
   }
@@ -87,8 +86,8 @@ bool cyclictest(const std::string& binary, long period_us, long cycles, int prio
 
 // cyclictest asks for no CPU wakeup latency (/dev/cpu_dma_latency = 0) while
 // it runs, which keeps CPUs out of deep idle states during its rounds only.
-// Held here for the whole run, both sides measure under the same request.
-// -1 when it cannot be opened (not root).
+// Held here for the whole run (the descriptor stays open until exit), every
+// side measures under the same request. -1 when it cannot be held (not root).
 int hold_zero_cpu_wakeup_latency() {
   const int fd = ::open("/dev/cpu_dma_latency", O_WRONLY | O_CLOEXEC);
   const std::int32_t zero_us = 0;
@@ -124,8 +123,8 @@ int main(int argc, char** argv) {
   std::string binary = "cyclictest";
   app.add_option("--period-us", period_us)->check(CLI::Range(100L, 1000000L));
   app.add_option("--cycles", cycles, "Cycles per round, each")->check(CLI::Range(10L, 10000000L));
-  app.add_option("--rounds", rounds, "Alternations of ours and cyclictest")->check(CLI::Range(1, 1000));
-  app.add_option("--priority", priority, "SCHED_FIFO priority of both")->check(CLI::Range(1, 99));
+  app.add_option("--rounds", rounds, "Alternations of the three sides")->check(CLI::Range(1, 1000));
+  app.add_option("--priority", priority, "SCHED_FIFO priority of every side")->check(CLI::Range(1, 99));
   app.add_option("--cyclictest", binary, "cyclictest binary");
   CLI11_PARSE(app, argc, argv);
 
