@@ -17,7 +17,7 @@ CanChannel::CanChannel(boost::asio::io_context& io, std::string interface, std::
 CanChannel::~CanChannel() { mark_down(); }
 
 void CanChannel::open() {
-  socket_ = std::make_unique<socketcan::CanSocket>(interface_, filters_, error_mask_);
+  socket_.emplace(interface_, filters_, error_mask_);
   descriptor_.emplace(io_, socket_->native_handle());
 }
 

@@ -10,7 +10,7 @@
 #include <cerrno>
 #include <cstring>
 #include <system_error>
-#include <vector>
+#include <array>
 
 namespace brake::socketcan {
 namespace {
@@ -32,18 +32,19 @@ CanSocket::CanSocket(std::string_view interface, std::span<const Filter> filters
     const unsigned index = if_nametoindex(interface_.c_str());
     if (index == 0) fail(interface_, "no such interface", errno ? errno : ENODEV);
 
-    std::vector<can_filter> kernel_filters;
-    for (const auto& f : filters) {
-      can_filter k{};
+    if (filters.size() > kMaxFilters) fail(interface_, "more than 16 CAN filters", EINVAL);
+    std::array<can_filter, kMaxFilters> kernel_filters{};
+    for (std::size_t i = 0; i < filters.size(); ++i) {
+      const auto& f = filters[i];
+      auto& k = kernel_filters[i];
       k.can_id = f.extended ? (f.id | CAN_EFF_FLAG) : f.id;
       // Match the frame format too, so a standard filter never passes an extended ID.
       k.can_mask = (f.mask & (f.extended ? CAN_EFF_MASK : CAN_SFF_MASK)) | CAN_EFF_FLAG | CAN_RTR_FLAG;
-      kernel_filters.push_back(k);
     }
     // No filter given: receive everything (the kernel default). An empty list drops all.
     if (!filters.empty() &&
         setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FILTER, kernel_filters.data(),
-                   static_cast<socklen_t>(kernel_filters.size() * sizeof(can_filter))) < 0)
+                   static_cast<socklen_t>(filters.size() * sizeof(can_filter))) < 0)
       fail(interface_, "CAN_RAW_FILTER", errno);
     const can_err_mask_t err_mask = error_mask & CAN_ERR_MASK;
     if (setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof err_mask) < 0)

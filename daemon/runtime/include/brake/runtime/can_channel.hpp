@@ -7,7 +7,6 @@
 #include <boost/asio/posix/stream_descriptor.hpp>
 #include <cstdint>
 #include <functional>
-#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,10 +30,11 @@ class CanChannel {
   void drain() noexcept;
   socketcan::SendResult send(const proto::Frame& frame) noexcept;
 
-  bool up() const noexcept { return socket_ != nullptr; }
+  bool up() const noexcept { return socket_.has_value(); }
   // While down: tries to reopen, at most once per kReopenIntervalS of
-  // `now_s` (a missing interface is polled, not spun on, and each try
-  // allocates); true when the channel is up again.
+  // `now_s` (a missing interface is polled, not spun on); true when the
+  // channel is up again. A try allocates nothing while the interface exists;
+  // a missing one costs the exception that says so.
   bool try_reopen(double now_s) noexcept;
   static constexpr double kReopenIntervalS = 0.1;
   // Closes the socket after the interface was reported down.
@@ -50,7 +50,7 @@ class CanChannel {
   std::string interface_;
   std::vector<socketcan::Filter> filters_;
   std::uint32_t error_mask_;
-  std::unique_ptr<socketcan::CanSocket> socket_;
+  std::optional<socketcan::CanSocket> socket_;
   std::optional<boost::asio::posix::stream_descriptor> descriptor_;
   FrameHandler on_frame_;
   int last_errno_ = 0;

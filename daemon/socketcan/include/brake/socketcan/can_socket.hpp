@@ -51,8 +51,13 @@ struct Received {
 
 class CanSocket {
  public:
-  // Throws std::system_error naming the interface when it does not exist or
-  // AF_CAN is missing. error_mask selects which error frames are delivered.
+  // At most this many filters: their kernel form is built on the stack, so a
+  // reopen after interface loss allocates nothing while the interface exists.
+  static constexpr std::size_t kMaxFilters = 16;
+
+  // Throws std::system_error naming the interface when it does not exist,
+  // AF_CAN is missing or there are more than kMaxFilters filters.
+  // error_mask selects which error frames are delivered.
   CanSocket(std::string_view interface, std::span<const Filter> filters, std::uint32_t error_mask = 0);
   ~CanSocket();
   CanSocket(const CanSocket&) = delete;
