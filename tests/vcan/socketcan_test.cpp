@@ -148,3 +148,21 @@ TEST(SocketCan, MissingInterfaceFailsNamingIt) {
     EXPECT_NE(std::string(e.what()).find("no such interface"), std::string::npos) << e.what();
   }
 }
+
+TEST(SocketCan, SixteenFiltersAllActAndASeventeenthIsRefusedNamingTheLimit) {
+  std::vector<bs::Filter> filters;
+  for (std::uint32_t id = 0x101; id <= 0x110; ++id) filters.push_back(bs::Filter::standard(id, 0x7FF));
+  bs::CanSocket filtered(kIface, filters);
+  for (const char* f : {"101#01", "108#02", "110#03", "111#04"}) run(std::string("cansend ") + kIface + " " + f);
+  const auto got = receive_all(filtered);
+  ASSERT_EQ(got.size(), 3u);  // the first, a middle and the last filter; 0x111 has none
+  EXPECT_EQ(got[2].id, 0x110u);
+
+  filters.push_back(bs::Filter::standard(0x111, 0x7FF));
+  try {
+    bs::CanSocket too_many(kIface, filters);
+    FAIL() << "accepted 17 filters";
+  } catch (const std::system_error& e) {
+    EXPECT_NE(std::string(e.what()).find("more than 16 CAN filters"), std::string::npos) << e.what();
+  }
+}
