@@ -86,8 +86,9 @@ int main(int argc, char** argv) {
     r["sim_period_from_parts_ns"] = period_ns;
     r["sim_realtime_factor_from_parts"] = 10e6 / period_ns;
     auto matrix = [&](const std::string& name, const std::string& suffix) {
-      const auto& b = fastest.at(name + "/iterations:3/real_time");
-      r["matrix_wall_s" + suffix] = to_ns(b["real_time"].get<double>(), b["time_unit"].get<std::string>()) * 1e-9;
+      const auto run = name + "/iterations:3/real_time";
+      const auto& b = fastest.at(run);
+      r["matrix_wall_s" + suffix] = ns(run) * 1e-9;
       r["sim_realtime_factor" + suffix] = b["simulated_s_per_s"].get<double>();
       r["sim_threads" + suffix] = b["threads"].get<double>();
     };

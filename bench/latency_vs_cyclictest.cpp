@@ -54,7 +54,7 @@ void bare_clock_nanosleep(long period_us, long cycles, Histogram& histogram) {
   const std::int64_t period_ns = period_us * 1000;
   std::int64_t deadline_ns = rt::monotonic_ns() + period_ns;
   for (long c = 0; c < cycles; ++c, deadline_ns += period_ns) {
-    const timespec deadline{static_cast<time_t>(deadline_ns / 1'000'000'000), static_cast<long>(deadline_ns % 1'000'000'000)};
+    const timespec deadline = rt::to_timespec(deadline_ns);
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr) == EINTR) continue;
     const auto us = static_cast<std::size_t>(std::max<std::int64_t>(0, rt::monotonic_ns() - deadline_ns) / 1000);
     ++histogram[std::min(us, kHistogramMaxUs)];

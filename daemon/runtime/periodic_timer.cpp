@@ -15,11 +15,11 @@ int make_timerfd() {
   return fd;
 }
 
-timespec to_timespec(std::int64_t ns) {
+}  // namespace
+
+timespec to_timespec(std::int64_t ns) noexcept {
   return {static_cast<time_t>(ns / 1'000'000'000), static_cast<long>(ns % 1'000'000'000)};
 }
-
-}  // namespace
 
 std::int64_t monotonic_ns() noexcept {
   timespec t{};

@@ -7,10 +7,11 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <array>
 #include <cerrno>
 #include <cstring>
+#include <string>
 #include <system_error>
-#include <array>
 
 namespace brake::socketcan {
 namespace {
@@ -32,7 +33,7 @@ CanSocket::CanSocket(std::string_view interface, std::span<const Filter> filters
     const unsigned index = if_nametoindex(interface_.c_str());
     if (index == 0) fail(interface_, "no such interface", errno ? errno : ENODEV);
 
-    if (filters.size() > kMaxFilters) fail(interface_, "more than 16 CAN filters", EINVAL);
+    if (filters.size() > kMaxFilters) fail(interface_, "more than " + std::to_string(kMaxFilters) + " CAN filters", EINVAL);
     std::array<can_filter, kMaxFilters> kernel_filters{};
     for (std::size_t i = 0; i < filters.size(); ++i) {
       const auto& f = filters[i];
