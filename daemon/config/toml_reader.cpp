@@ -5,15 +5,11 @@
 #include <sstream>
 
 namespace brake::config {
-namespace {
-
-std::string fmt(double v) {
+std::string format_number(double v) {
   std::ostringstream s;
   s << v;
   return s.str();
 }
-
-}  // namespace
 
 toml::table parse_toml(std::string_view text, const std::string& file_name) {
   try {
@@ -41,7 +37,7 @@ double Reader::number(const std::string& key, double fallback, double lo, double
   if (!node) return fallback;
   const auto v = node->value<double>();
   if (!v) fail(node, key, "expected a number");
-  if (!(*v >= lo && *v <= hi)) fail(node, key, "must be between " + fmt(lo) + " and " + fmt(hi));
+  if (!(*v >= lo && *v <= hi)) fail(node, key, "must be between " + format_number(lo) + " and " + format_number(hi));
   return *v;
 }
 
@@ -98,7 +94,7 @@ std::vector<control::Curve::Point> Reader::pairs(const std::string& key, double 
     const double x = *(*pair)[0].value<double>();
     const double y = *(*pair)[1].value<double>();
     if (x < x_lo || (!out.empty() && !(x > out.back().x))) fail(&item, key, "x values must increase");
-    if (!(y >= y_lo && y <= y_hi)) fail(&item, key, "value must be between " + fmt(y_lo) + " and " + fmt(y_hi));
+    if (!(y >= y_lo && y <= y_hi)) fail(&item, key, "value must be between " + format_number(y_lo) + " and " + format_number(y_hi));
     out.push_back({x, y});
   }
   if (out.size() > control::Curve::kMaxPoints)
@@ -122,6 +118,8 @@ void Reader::check_node(const toml::node& node, const std::string& key, const st
                         const std::vector<std::string>& known) const {
   const bool is_known = std::find(known.begin(), known.end(), pattern) != known.end();
   if (const auto* table = node.as_table()) {
+    // "key.*": a table whose keys the reader of `key` checks itself.
+    if (std::find(known.begin(), known.end(), pattern + ".*") != known.end()) return;
     for (const auto& [k, sub] : *table)
       check_node(sub, key + "." + std::string(k.str()), pattern + "." + std::string(k.str()), known);
     return;

@@ -29,7 +29,7 @@ void BrakeCylinder::step(double target_pa, double measured_pilot_pa, bool wsp_du
   const std::size_t now = head_;
   valve_history_[now] = static_cast<std::uint8_t>(inflate | (exhaust << 1));
   const auto valves = valve_history_[(now + kDelaySlots - valve_steps_) % kDelaySlots];
-  if (valves & 1) pilot_ += (p_.supply_pa - pilot_) * fill_gain_;
+  if ((valves & 1) && !inflate_failed_) pilot_ += (p_.supply_pa - pilot_) * fill_gain_;
   if (valves & 2) pilot_ -= pilot_ * exhaust_gain_;
 
   // The cylinder follows the pilot pressure of one dead time ago.
@@ -41,6 +41,9 @@ void BrakeCylinder::step(double target_pa, double measured_pilot_pa, bool wsp_du
   } else {
     cylinder_ += (delayed_pilot - cylinder_) * cylinder_gain_;
   }
+  cylinder_ -= cylinder_ * leak_gain_;
 }
+
+void BrakeCylinder::set_leak(double per_s, double dt_s) noexcept { leak_gain_ = 1 - std::exp(-per_s * dt_s); }
 
 }  // namespace brake::plant

@@ -57,6 +57,7 @@ std::span<const proto::Frame> TrainBus::frames(const TrainModel& model, bool bra
     std::array<double, s::count> v{};
     v[s::ed_force_achieved] = r.achieved_n;
     v[s::ed_force_available] = r.available_n;
+    v[s::ed_fault] = r.fault ? 1 : 0;
     frames_[n++] = bp::pack_next(bp::spec(bp::MessageKind::ed_feedback), c, ed_counters_[c], v);
   }
   return {frames_.data(), n};

@@ -35,26 +35,70 @@ const control::Curve& ed_physical_limit() {
 }  // namespace
 
 TrainModel::TrainModel(const control::TrainConfig& train, const Scenario& scenario)
-    : train_(train), scenario_(scenario), noise_(scenario.seed), ed_lag_gain_(1 - std::exp(-kStep / kEdTauS)) {
+    : train_(train),
+      scenario_(scenario),
+      true_(make_true_train(train, scenario)),
+      noise_(scenario.seed),
+      ed_lag_gain_(1 - std::exp(-kStep / kEdTauS)) {
   speed_ = scenario.initial_speed_mps;
   for (std::size_t c = 0; c < train_.car_count; ++c) {
-    const auto& car = train_.cars[c];
-    const double mass_kg = car.tare_mass_kg + scenario.load_fraction * car.aw3_payload_kg;
-    mass_static_kg_ += mass_kg;
-    mass_equivalent_kg_ += mass_kg * (1 + car.rotating_mass_factor);
-    axle_normal_force_n_[c] = mass_kg * kGravity / kAxlesPerCar;
-    axle_rotating_mass_kg_[c] = mass_kg * car.rotating_mass_factor / kAxlesPerCar;
+    const auto& car = true_.cars[c];
+    mass_static_kg_ += car.mass_kg;
+    mass_equivalent_kg_ += car.mass_kg * (1 + car.rotating_mass_factor);
+    axle_normal_force_n_[c] = car.mass_kg * kGravity / kAxlesPerCar;
+    axle_rotating_mass_kg_[c] = car.mass_kg * car.rotating_mass_factor / kAxlesPerCar;
   }
   decel_per_force_ = 1 / mass_equivalent_kg_;
-  for (auto& a : axles_) a.speed_mps = speed_;
+  for (std::size_t b = 0; b < train_.bogie_count(); ++b) cylinders_[b] = BrakeCylinder(true_.bogies[b].cylinder, kStep);
+  for (std::size_t a = 0; a < train_.bogie_count() * kAxlesPerBogie; ++a) {
+    axles_[a].speed_mps = speed_;
+    const auto& axle = true_.axles[a];
+    if (axle.tacho_pulses_per_rev <= 0) continue;
+    pulse_sensors_ = true;
+    tachos_[a] = PulseSpeedSensor(axle.tacho_pulses_per_rev, kNominalWheelDiameterM,
+                                  kNominalWheelDiameterM * axle.wheel_diameter_factor, axle.tacho_timeout_s, speed_,
+                                  true_.tacho_seed * 64 + a);
+  }
+  next_fault_s_ = 0;
+  start_faults();
   target_decel_ = demanded_decel_mps2();
   update_sensors();
 }
 
-double TrainModel::friction(std::size_t car) const noexcept {
-  if (scenario_.friction_preset)
-    return train_.cars[car].motor ? train_.brake.preset_friction_motor : train_.brake.preset_friction_trailer;
-  return std::max(0.05, scenario_.friction_at_zero + scenario_.friction_per_kmh * speed_ * 3.6);
+double TrainModel::friction(std::size_t bogie) const noexcept {
+  const std::size_t car = bogie / kBogiesPerCar;
+  const double f = scenario_.friction_preset
+                       ? (train_.cars[car].motor ? train_.brake.preset_friction_motor
+                                                 : train_.brake.preset_friction_trailer)
+                       : std::max(0.05, scenario_.friction_at_zero + scenario_.friction_per_kmh * speed_ * 3.6);
+  return f * true_.bogies[bogie].friction_factor;
+}
+
+// Faults whose onset has come: a bogie cut out, a leak, an ED trip. Looked at
+// only when the earliest pending one is due, so a train without faults pays nothing.
+void TrainModel::start_faults() noexcept {
+  if (time_ < next_fault_s_) return;
+  next_fault_s_ = kNeverS;
+  auto due = [&](double at_s) {
+    if (at_s <= time_) return true;
+    next_fault_s_ = std::min(next_fault_s_, at_s);
+    return false;
+  };
+  for (std::size_t b = 0; b < train_.bogie_count(); ++b) {
+    const auto& bogie = true_.bogies[b];
+    if (due(bogie.cut_out_at_s)) cylinders_[b].fail_inflate_valve();
+    if (bogie.leak_per_s > 0 && due(bogie.leak_at_s)) cylinders_[b].set_leak(bogie.leak_per_s, kStep);
+  }
+  for (std::size_t c = 0; c < train_.car_count; ++c)
+    if (true_.cars[c].motor && due(true_.cars[c].ed_trip_at_s)) ed_tripped_[c] = true;
+}
+
+// What a bogie's pressure transducer reads, as its bogie unit's loop and its
+// BogieFeedback both see it.
+double TrainModel::transducer_pa(std::size_t bogie, double pressure_pa) noexcept {
+  const auto& t = true_.bogies[bogie];
+  if (!std::isnan(t.pressure_stuck_pa)) return t.pressure_stuck_pa;
+  return pressure_pa * t.pressure_gain + t.pressure_offset_pa + kPressureNoisePa * noise_();
 }
 
 double TrainModel::demanded_decel_mps2() const noexcept {
@@ -94,7 +138,7 @@ void TrainModel::step(const Targets& targets) noexcept {
   // Traction units: ED follows the request with a lag, within what it can give now.
   for (std::size_t c = 0; c < train_.car_count; ++c) {
     double target = 0;
-    if (train_.cars[c].motor && scenario_.ed_enabled && !backup) {
+    if (train_.cars[c].motor && scenario_.ed_enabled && !backup && !ed_tripped_[c]) {
       bool car_slides = false;
       for (std::size_t a = c * kAxlesPerCar; a < (c + 1) * kAxlesPerCar; ++a) car_slides = car_slides || axles_[a].sliding;
       target = car_slides ? 0.0 : std::min(targets.ed_request_n[c], ed_limit_n);
@@ -112,11 +156,9 @@ void TrainModel::step(const Targets& targets) noexcept {
     for (std::size_t k = 0; k < kAxlesPerBogie; ++k) dump = dump || axles_[b * kAxlesPerBogie + k].wsp_dumping;
     const double target = backup ? backup_pressure_pa(b) : targets.pressure_pa[b];
     // The bogie unit's loop sees the pilot pressure through its own transducer.
-    const double measured = cylinders_[b].pilot_pa() * scenario_.pressure_gain + scenario_.pressure_offset_pa +
-                            kPressureNoisePa * noise_();
-    cylinders_[b].step(target, measured, dump);
+    cylinders_[b].step(target, transducer_pa(b, cylinders_[b].pilot_pa()), dump);
 
-    const double ep = control::bogie_force_n(train_.brake, friction(car), cylinders_[b].pressure_pa());
+    const double ep = control::bogie_force_n(true_.bogies[b].equipment, friction(b), cylinders_[b].pressure_pa());
     const double ed = train_.cars[car].motor ? ed_achieved_n_[car] / kBogiesPerCar : 0.0;
     const double demand = (ep + ed) / kAxlesPerBogie;
     const double peak = scenario_.adhesion * axle_normal_force_n_[car];
@@ -132,6 +174,7 @@ void TrainModel::step(const Targets& targets) noexcept {
       }
       if (!axle.sliding) axle.speed_mps = speed_;
       braking_force += transmitted;
+      if (pulse_sensors_) tachos_[b * kAxlesPerBogie + k].advance(axle.speed_mps * dt, time_ + dt, dt);
 
       // WSP: dump on slip, reapply when the axle has recovered.
       const double slip = fastest - axle.speed_mps;
@@ -156,6 +199,7 @@ void TrainModel::step(const Targets& targets) noexcept {
     if (speed_ == 0) decel_ = 0;
   }
   time_ += dt;
+  start_faults();
   target_decel_ = demanded_decel_mps2();
   // A stopped train does not roll: the axles stop with it.
   if (speed_ == 0)
@@ -175,21 +219,30 @@ void TrainModel::update_sensors() noexcept {
   for (std::size_t b = 0; b < train_.bogie_count(); ++b) {
     auto& r = bogie_readings_[b];
     for (std::size_t k = 0; k < kAxlesPerBogie; ++k) {
-      const auto& axle = axles_[b * kAxlesPerBogie + k];
-      r.axle_speed_mps[k] = std::max(0.0, axle.speed_mps + (axle.speed_mps > 0 ? kSpeedNoiseMps * noise_() : 0.0));
+      const std::size_t a = b * kAxlesPerBogie + k;
+      const auto& axle = axles_[a];
+      if (true_.axles[a].tacho_pulses_per_rev > 0) {
+        r.axle_speed_mps[k] = tachos_[a].read(time_);
+      } else {
+        // A worn wheel turns faster than the train, and the bogie unit converts with the nominal diameter.
+        const double v = axle.speed_mps / true_.axles[a].wheel_diameter_factor;
+        r.axle_speed_mps[k] = std::max(0.0, v + (axle.speed_mps > 0 ? kSpeedNoiseMps * noise_() : 0.0));
+      }
       r.sliding[k] = axle.wsp_dumping;
     }
-    r.cylinder_pressure_pa = std::max(0.0, cylinders_[b].pressure_pa() * scenario_.pressure_gain +
-                                               scenario_.pressure_offset_pa + kPressureNoisePa * noise_());
-    r.load_pressure_pa = load.air_spring_aw0_pa + scenario_.reported_load_fraction *
-                                                     (load.air_spring_aw3_pa - load.air_spring_aw0_pa) +
-                         kLoadNoisePa * noise_();
+    r.cylinder_pressure_pa = std::max(0.0, transducer_pa(b, cylinders_[b].pressure_pa()));
+    r.load_pressure_pa = std::max(0.0, load.air_spring_aw0_pa +
+                                           true_.bogies[b].reported_load * (load.air_spring_aw3_pa - load.air_spring_aw0_pa) +
+                                           kLoadNoisePa * noise_());
   }
   for (std::size_t c = 0; c < train_.car_count; ++c) {
     auto& r = ed_readings_[c];
-    const bool motor = train_.cars[c].motor;
-    r.achieved_n = motor ? std::max(0.0, ed_achieved_n_[c] * scenario_.ed_feedback_gain + kEdNoiseN * noise_()) : 0.0;
-    r.available_n = motor && scenario_.ed_enabled ? ed_physical_limit()(speed_) : 0.0;
+    const auto& car = true_.cars[c];
+    r.fault = car.motor && ed_tripped_[c];
+    r.achieved_n = car.motor ? std::max(0.0, ed_achieved_n_[c] * car.ed_feedback_gain + kEdNoiseN * noise_()) : 0.0;
+    r.available_n = car.motor && scenario_.ed_enabled && !r.fault ? ed_physical_limit()(speed_) : 0.0;
+    if (r.available_n > 0 && car.ed_available_noise_n > 0)
+      r.available_n = std::max(0.0, r.available_n + car.ed_available_noise_n * noise_());
   }
 }
 

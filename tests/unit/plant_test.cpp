@@ -162,7 +162,7 @@ TEST(Scenario, LoadNamesAndFrictionLaw) {
       "name = \"x\"\n[train]\nload = \"AW0\"\nreported_load = \"AW3\"\n[friction]\nat_zero = 0.43\nper_kmh = -0.0003\n",
       "x.toml");
   EXPECT_EQ(s.load_fraction, 0.0);
-  EXPECT_EQ(s.reported_load_fraction, 1.0);
+  EXPECT_EQ(s.reported_load_fraction, 1.0);  // given: every air spring reads AW3
   EXPECT_FALSE(s.friction_preset);
   const auto config = bc::paper_test_train();
   bpl::TrainModel train(config.train, s);

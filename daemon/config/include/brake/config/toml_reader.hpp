@@ -21,6 +21,8 @@ struct ConfigError : std::runtime_error {
 
 // Parses TOML text; a syntax error becomes a ConfigError with its line.
 toml::table parse_toml(std::string_view text, const std::string& file_name);
+// A number as an error message shows it: 0.05, 1e+09.
+std::string format_number(double v);
 // The whole file as text; ConfigError "FILE: cannot open" when it cannot be read.
 std::string read_file(const std::filesystem::path& file);
 
@@ -46,7 +48,8 @@ class Reader {
   // Number of elements of an array (of tables); 0 when absent.
   std::size_t array_size(const std::string& key) const;
 
-  // Every leaf key must be one of `known`; array elements are matched with "[]": "train.cars[].motor".
+  // Every leaf key must be one of `known`; array elements are matched with "[]": "train.cars[].motor",
+  // and "key.*" admits any table at `key` (its reader checks the keys).
   void only_known_keys(const std::vector<std::string>& known) const;
 
  private:

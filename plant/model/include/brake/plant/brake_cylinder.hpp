@@ -31,6 +31,12 @@ class BrakeCylinder {
   // of the pilot pressure; wsp_dump overrides the loop.
   void step(double target_pa, double measured_pilot_pa, bool wsp_dump) noexcept;
 
+  // Faults of the real train: from now on the cylinder loses `per_s` of its
+  // pressure every second (the relay valve makes some of it up), or the
+  // inflate valve no longer opens (the bogie is cut out).
+  void set_leak(double per_s, double dt_s = 0.001) noexcept;
+  void fail_inflate_valve() noexcept { inflate_failed_ = true; }
+
   double pressure_pa() const noexcept { return cylinder_; }
   double pilot_pa() const noexcept { return pilot_; }
   std::uint32_t valve_actions() const noexcept { return valve_actions_; }
@@ -40,6 +46,8 @@ class BrakeCylinder {
   double pilot_ = 0;
   double cylinder_ = 0;
   bool inflate_cmd_ = false, exhaust_cmd_ = false;
+  bool inflate_failed_ = false;
+  double leak_gain_ = 0;
   std::uint32_t valve_actions_ = 0;
   std::array<double, kDelaySlots> pilot_history_{};
   std::array<std::uint8_t, kDelaySlots> valve_history_{};

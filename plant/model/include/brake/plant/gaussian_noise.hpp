@@ -48,6 +48,8 @@ class GaussianNoise {
   explicit GaussianNoise(std::uint64_t seed) noexcept : engine_(seed) {}
   // One standard normal sample.
   double operator()() noexcept { return normal_(engine_); }
+  // One sample uniform over [0, 1), from the same stream.
+  double uniform() noexcept { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
 
  private:
   Xoshiro256 engine_;

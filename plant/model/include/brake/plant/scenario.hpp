@@ -3,12 +3,16 @@
 // sensors report, the track, and the brake command. Parsed from TOML files
 // (plant/scenarios/*.toml, schema in plant/scenarios/README.md).
 #include <filesystem>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "brake/config/gateway_config.hpp"
 #include "brake/config/toml_reader.hpp"
 #include "brake/control/curve.hpp"
 #include "brake/control/controller.hpp"
+#include "brake/plant/deviations.hpp"
 
 namespace brake::plant {
 
@@ -16,11 +20,18 @@ struct Scenario {
   std::string name;
   std::string paper_reference;  // e.g. "Fig. 10a / Table 3"
   std::string description;
+  std::string file;  // where it was read from: errors found later name it
+
+  // The train this scenario needs (train.config, a brake-gatewayd
+  // configuration): null means whatever train the caller runs.
+  std::filesystem::path train_config;
+  std::shared_ptr<const config::GatewayConfig> train;
 
   // Actual train (the plant) and what its load sensors report, as a fraction
-  // of the AW3 payload (AW0 = 0, AW1 = 0.33, AW2 = 0.67, AW3 = 1).
+  // of the AW3 payload (AW0 = 0, AW1 = 0.33, AW2 = 0.67, AW3 = 1). Without a
+  // reported load, each air spring reads its car's actual load.
   double load_fraction = 1.0;
-  double reported_load_fraction = 1.0;
+  std::optional<double> reported_load_fraction;
   double initial_speed_mps = 140 / 3.6;
   bool ed_enabled = false;
 
@@ -43,15 +54,27 @@ struct Scenario {
   double ed_feedback_gain = 1.0;
   unsigned seed = 1;
 
+  // Where the real train differs from the EBCU's model, and how much a
+  // fleet's trains scatter around that (deviations.hpp).
+  Deviations actual;
+  Deviations variation;
+
   double time_limit_s = 200;
 };
 
 using ScenarioError = config::ConfigError;
 
-// Throws ScenarioError "FILE:LINE: KEY: what is wrong".
+// Throws ScenarioError "FILE:LINE: KEY: what is wrong". A train.config is
+// read relative to the folder of `file_name`.
 Scenario parse_scenario(std::string_view toml_text, const std::string& file_name);
+Scenario parse_scenario(const toml::table& root, const std::string& file_name);
 Scenario load_scenario(const std::filesystem::path& file);
 // NAME (looked up in `dir` as NAME.toml) or a path to a file.
 Scenario find_scenario(const std::string& name_or_file, const std::filesystem::path& dir);
+// The file of find_scenario(name_or_file, dir); ScenarioError when there is none.
+std::filesystem::path scenario_file(const std::string& name_or_file, const std::filesystem::path& dir);
+
+// The train a run of `scenario` simulates: its own, else `fallback`.
+const config::GatewayConfig& train_of(const Scenario& scenario, const config::GatewayConfig& fallback);
 
 }  // namespace brake::plant

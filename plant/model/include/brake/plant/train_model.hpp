@@ -4,14 +4,18 @@
 // and gradient; per bogie the EP brake of brake_cylinder.hpp driven by the
 // bogie unit (with its local backup when targets go stale); per motor car an
 // ED brake with lag and a speed-dependent limit; per axle adhesion with slide
-// and a wheel-slide-protection unit; sensors with gain error and noise.
+// and a wheel-slide-protection unit; sensors with gain error and noise. The
+// physics is the true train's (true_train.hpp); the bogie and traction units
+// know only the configured train, as the EBCU does.
 // Pure: a fixed step, a seeded generator, no clock.
 #include <array>
 
 #include "brake/control/train_config.hpp"
 #include "brake/plant/brake_cylinder.hpp"
 #include "brake/plant/gaussian_noise.hpp"
+#include "brake/plant/pulse_speed_sensor.hpp"
 #include "brake/plant/scenario.hpp"
+#include "brake/plant/true_train.hpp"
 
 namespace brake::plant {
 
@@ -36,6 +40,7 @@ struct BogieReadings {
 struct EdReadings {
   double achieved_n = 0;
   double available_n = 0;
+  bool fault = false;
 };
 
 struct Davis {  // running resistance in N per kN of weight, v in km/h (see README)
@@ -48,7 +53,8 @@ class TrainModel {
   // The bogie and traction units sample their sensors once per bus period.
   static constexpr int kStepsPerSensorSample = 10;
 
-  // `train` is the physical train (masses, rigging); the scenario says what differs from it.
+  // `train` is the configured train; the scenario says what the real one is
+  // (make_true_train). Throws ScenarioError where its [actual] does not fit.
   TrainModel(const control::TrainConfig& train, const Scenario& scenario);
   void step(const Targets& targets) noexcept;
 
@@ -65,7 +71,9 @@ class TrainModel {
   std::uint32_t valve_actions() const noexcept;
   std::uint32_t wsp_dumps() const noexcept { return wsp_dumps_; }
   double cylinder_pressure_pa(std::size_t bogie) const noexcept { return cylinders_[bogie].pressure_pa(); }
-  double friction(std::size_t car) const noexcept;
+  // The pad friction of a bogie now: the scenario's law times the bogie's own factor.
+  double friction(std::size_t bogie) const noexcept;
+  const TrueTrain& true_train() const noexcept { return true_; }
   // What the command asks for now, from the true speed and time: the metric's target.
   double target_decel_mps2() const noexcept { return target_decel_; }
 
@@ -77,10 +85,13 @@ class TrainModel {
   };
   double backup_pressure_pa(std::size_t bogie) const noexcept;
   double demanded_decel_mps2() const noexcept;
+  double transducer_pa(std::size_t bogie, double pressure_pa) noexcept;
+  void start_faults() noexcept;
   void update_sensors() noexcept;
 
   control::TrainConfig train_;
   Scenario scenario_;
+  TrueTrain true_;
   Davis davis_;
   // Per car, of each of its axles: the wheel-rail normal force and the rotating mass.
   std::array<double, kMaxCars> axle_normal_force_n_{};
@@ -90,7 +101,11 @@ class TrainModel {
   double mass_static_kg_ = 0;
   std::array<BrakeCylinder, kMaxBogies> cylinders_;
   std::array<Axle, kMaxBogies * kAxlesPerBogie> axles_{};
+  std::array<PulseSpeedSensor, kMaxBogies * kAxlesPerBogie> tachos_{};
+  bool pulse_sensors_ = false;  // any axle with a phonic wheel: their per-step bookkeeping
   std::array<double, kMaxCars> ed_achieved_n_{};
+  std::array<bool, kMaxCars> ed_tripped_{};
+  double next_fault_s_ = kNeverS;  // the earliest fault onset not yet started
   std::array<BogieReadings, kMaxBogies> bogie_readings_{};
   std::array<EdReadings, kMaxCars> ed_readings_{};
   GaussianNoise noise_;
