@@ -123,7 +123,7 @@ void paper_matrix(benchmark::State& state, unsigned threads) {
   std::vector<bpl::Scenario> scenarios;
   for (const auto name : bpl::kPaperMatrix)
     scenarios.push_back(bpl::find_scenario(std::string(name), bpl::default_scenario_dir()));
-  const auto config = bc::paper_test_train();
+  const brake::config::GatewayConfig config;
   double simulated_s = 0;
   for (auto _ : state) {
     for (const auto& row : bpl::run_matrix(scenarios, config, false, threads))

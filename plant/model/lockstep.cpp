@@ -7,13 +7,15 @@
 
 namespace brake::plant {
 
-RunResult run_lockstep(const Scenario& scenario, control::Mode mode, const control::Config& config, bool keep_trace) {
-  control::Config c = config;
+RunResult run_lockstep(const Scenario& scenario, control::Mode mode, const config::GatewayConfig& config,
+                       bool keep_trace) {
+  const auto& g = train_of(scenario, config);
+  control::Config c = g.control;
   c.control.mode = mode;
-  gateway::Gateway gateway(c, gateway::Timeouts{});
+  gateway::Gateway gateway(c, g.timeouts);
   TrainModel train(c.train, scenario);
   TrainBus bus(c.train, scenario);
-  MetricsRecorder metrics;
+  MetricsRecorder metrics(c.train, scenario);
   RunResult result;
   const auto steps_per_period = static_cast<long>(std::lround(c.control.period_s / TrainModel::kStep));
   Targets targets;

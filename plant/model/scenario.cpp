@@ -149,6 +149,23 @@ Scenario find_scenario(const std::string& name_or_file, const std::filesystem::p
   return load_scenario(scenario_file(name_or_file, dir));
 }
 
+double demanded_decel_mps2(const Scenario& s, const control::TrainConfig& train, double time_s,
+                           double speed_mps) noexcept {
+  switch (s.demand) {
+    case control::Demand::release: return 0;
+    case control::Demand::service: return s.service_level * train.full_service_decel(speed_mps);
+    case control::Demand::fast: return train.fast_decel_mps2;
+    case control::Demand::emergency: return train.emergency_decel_mps2;
+    case control::Demand::ato: {
+      double a = 0;
+      for (const auto& step : s.ato_steps)
+        if (time_s >= step.x) a = step.y;
+      return a;
+    }
+  }
+  return 0;
+}
+
 const config::GatewayConfig& train_of(const Scenario& scenario, const config::GatewayConfig& fallback) {
   return scenario.train ? *scenario.train : fallback;
 }

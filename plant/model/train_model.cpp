@@ -61,7 +61,7 @@ TrainModel::TrainModel(const control::TrainConfig& train, const Scenario& scenar
   }
   next_fault_s_ = 0;
   start_faults();
-  target_decel_ = demanded_decel_mps2();
+  target_decel_ = demanded_decel_mps2(scenario_, train_, time_, speed_);
   update_sensors();
 }
 
@@ -99,22 +99,6 @@ double TrainModel::transducer_pa(std::size_t bogie, double pressure_pa) noexcept
   const auto& t = true_.bogies[bogie];
   if (!std::isnan(t.pressure_stuck_pa)) return t.pressure_stuck_pa;
   return pressure_pa * t.pressure_gain + t.pressure_offset_pa + kPressureNoisePa * noise_();
-}
-
-double TrainModel::demanded_decel_mps2() const noexcept {
-  switch (scenario_.demand) {
-    case control::Demand::release: return 0;
-    case control::Demand::service: return scenario_.service_level * train_.full_service_decel(speed_);
-    case control::Demand::fast: return train_.fast_decel_mps2;
-    case control::Demand::emergency: return train_.emergency_decel_mps2;
-    case control::Demand::ato: {
-      double a = 0;
-      for (const auto& s : scenario_.ato_steps)
-        if (time_ >= s.x) a = s.y;
-      return a;
-    }
-  }
-  return 0;
 }
 
 // A bogie unit without targets brakes on its own: the nominal pressure for the
@@ -200,7 +184,7 @@ void TrainModel::step(const Targets& targets) noexcept {
   }
   time_ += dt;
   start_faults();
-  target_decel_ = demanded_decel_mps2();
+  target_decel_ = demanded_decel_mps2(scenario_, train_, time_, speed_);
   // A stopped train does not roll: the axles stop with it.
   if (speed_ == 0)
     for (auto& a : axles_) a.speed_mps = 0, a.sliding = false, a.wsp_dumping = false;

@@ -3,7 +3,7 @@
 // units, applies the target pressures it receives (the bogie units fall back
 // to local backup braking when they go stale) and prints brake-sim's metrics
 // at standstill.
-//   brake-plant --interface IFACE --scenario NAME|FILE [--json] [--csv FILE] [--plot FILE]
+//   brake-plant [--config FILE] [--interface IFACE] --scenario NAME|FILE [--json] [--csv FILE] [--plot FILE]
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/signal_set.hpp>
 #include <cmath>
@@ -34,12 +34,13 @@ const char* mode_name(int gateway_mode) {
 
 class PlantRun {
  public:
-  PlantRun(boost::asio::io_context& io, const std::string& interface, const bpl::Scenario& scenario,
-           double lead_in_s, bool keep_trace)
-      : config_(brake::control::paper_test_train()),
+  PlantRun(boost::asio::io_context& io, const std::string& interface, const brake::control::Config& config,
+           const bpl::Scenario& scenario, double lead_in_s, bool keep_trace)
+      : config_(config),
         scenario_(scenario),
         model_(config_.train, scenario_),
         bus_(config_.train, scenario_),
+        metrics_(config_.train, scenario_),
         channel_(io, interface, {brake::socketcan::Filter::standard(0x400, 0x700), brake::socketcan::Filter::standard(0x500, 0x7FE)}, 0),
         timer_(io, std::chrono::nanoseconds(std::llround(config_.control.period_s * 1e9))),
         lead_in_s_(lead_in_s),
@@ -126,11 +127,13 @@ class PlantRun {
 
 int main(int argc, char** argv) {
   CLI::App app{"brake-plant: the train model on CAN, in real time, against brake-gatewayd"};
-  std::string interface, scenario_name, csv, plot;
+  std::string interface, scenario_name, csv, plot, config_file;
   std::string scenario_dir = bpl::default_scenario_dir();
   double lead_in_s = 1.0;
   bool json = false;
-  app.add_option("--interface", interface, "CAN interface")->required();
+  app.add_option("--config", config_file,
+                 "The train of this brake-gatewayd configuration (default: the paper's test train)");
+  app.add_option("--interface", interface, "CAN interface (default: the configuration's can.interface)");
   app.add_option("--scenario", scenario_name, "Scenario name (in --scenario-dir) or a scenario file")->required();
   app.add_option("--scenario-dir", scenario_dir, "Where scenario names are looked up");
   app.add_option("--lead-in", lead_in_s, "Seconds of coasting with brakes released before the scenario starts")
@@ -141,15 +144,19 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   bpl::Scenario scenario;
+  brake::config::GatewayConfig config;
   try {
     scenario = bpl::find_scenario(scenario_name, scenario_dir);
+    bpl::check_train(scenario, config_file);
+    config = bpl::train_of(scenario, bpl::load_train(config_file));
   } catch (const bpl::ScenarioError& e) {
     std::cerr << "brake-plant: " << e.what() << "\n";
     return 2;
   }
   try {
     boost::asio::io_context io(1);
-    PlantRun run(io, interface, scenario, lead_in_s, !csv.empty() || !plot.empty());
+    PlantRun run(io, interface.empty() ? config.interface : interface, config.control, scenario, lead_in_s,
+                 !csv.empty() || !plot.empty());
     boost::asio::signal_set signals(io, SIGTERM, SIGINT);
     bool interrupted = false;
     signals.async_wait([&](const boost::system::error_code& error, int) {

@@ -1,6 +1,6 @@
 // brake-sim: the plant and the daemon's controller in lockstep, no CAN.
-//   brake-sim --scenario NAME|FILE --mode nominal|decel|pi [--json] [--csv FILE] [--plot FILE]
-//   brake-sim --all [--json] [--plot-dir DIR] [--jobs N]
+//   brake-sim [--config FILE] --scenario NAME|FILE --mode nominal|decel|pi [--json] [--csv FILE] [--plot FILE]
+//   brake-sim [--config FILE] --all [--json] [--plot-dir DIR] [--jobs N]
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
@@ -55,10 +55,14 @@ void print_valve_rates(const std::vector<bpl::ValveRate>& table) {
                 100 * v.paper_rate);
 }
 
-int run_all(const std::filesystem::path& dir, bool json, const std::string& plot_dir, unsigned jobs) {
-  const auto config = bc::paper_test_train();
+int run_all(const std::filesystem::path& dir, const std::string& config_file, bool json, const std::string& plot_dir,
+            unsigned jobs) {
+  const auto config = bpl::load_train(config_file);
   std::vector<bpl::Scenario> scenarios;
-  for (const auto name : bpl::kPaperMatrix) scenarios.push_back(bpl::find_scenario(std::string(name), dir));
+  for (const auto name : bpl::kPaperMatrix) {
+    scenarios.push_back(bpl::find_scenario(std::string(name), dir));
+    bpl::check_train(scenarios.back(), config_file);
+  }
   const bool plot = !plot_dir.empty();
   jobs = bpl::matrix_threads(jobs);
   const auto start = std::chrono::steady_clock::now();
@@ -116,11 +120,13 @@ int print_rows_from(const std::string& file) {
 
 int main(int argc, char** argv) {
   CLI::App app{"brake-sim: the train model and the gateway's controller in lockstep, without CAN"};
-  std::string scenario_name, mode_text = "decel", csv, plot, plot_dir;
+  std::string scenario_name, mode_text = "decel", csv, plot, plot_dir, config_file;
   std::string scenario_dir = bpl::default_scenario_dir();
   bool all = false, json = false;
   unsigned jobs = 0;
   app.add_option("--scenario", scenario_name, "Scenario name (in --scenario-dir) or a scenario file");
+  app.add_option("--config", config_file,
+                 "Simulate the train of this brake-gatewayd configuration (default: the paper's test train)");
   app.add_option("--mode", mode_text, "Control mode")->check(CLI::IsMember({"nominal", "decel", "pi"}));
   app.add_flag("--all", all, "Run every paper scenario in nominal and decel modes");
   app.add_flag("--json", json, "One JSON object per run");
@@ -135,7 +141,7 @@ int main(int argc, char** argv) {
   app.add_option("--plot-trace", plot_traces, "LABEL=CSV: with --plot, plot these traces (brake-plant --csv) instead");
   CLI11_PARSE(app, argc, argv);
   try {
-    if (all) return run_all(scenario_dir, json, plot_dir, jobs);
+    if (all) return run_all(scenario_dir, config_file, json, plot_dir, jobs);
     if (!rows_from.empty()) return print_rows_from(rows_from);
     if (!plot_traces.empty()) {
       if (plot.empty()) throw bpl::ScenarioError("--plot-trace needs --plot FILE");
@@ -158,7 +164,8 @@ int main(int argc, char** argv) {
     }
     const auto scenario = bpl::find_scenario(scenario_name, scenario_dir);
     const auto mode = mode_text == "nominal" ? bc::Mode::nominal : mode_text == "pi" ? bc::Mode::pi : bc::Mode::decel;
-    const auto config = bc::paper_test_train();
+    bpl::check_train(scenario, config_file);
+    const auto config = bpl::load_train(config_file);
     const auto run = bpl::run_lockstep(scenario, mode, config, !csv.empty() || !plot.empty());
     if (!csv.empty()) bpl::write_csv(csv, run.trace);
     if (!plot.empty()) {

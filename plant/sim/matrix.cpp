@@ -14,24 +14,14 @@ unsigned matrix_threads(unsigned requested) noexcept {
   return requested ? requested : std::max(1u, std::thread::hardware_concurrency());
 }
 
-std::vector<MatrixRow> run_matrix(const std::vector<Scenario>& scenarios, const control::Config& config,
-                                  bool keep_trace, unsigned threads) {
-  std::vector<MatrixRow> rows(scenarios.size());
-  const std::size_t runs = 2 * scenarios.size();
+void for_each_run(std::size_t runs, unsigned threads, const std::function<void(std::size_t)>& run) {
   std::atomic<std::size_t> next{0};
   std::mutex failure_mutex;
   std::exception_ptr failure;
-  // Each worker takes the next run until none is left, so a long run (an ATO
-  // stop) does not hold back the runs queued behind it.
   auto worker = [&] {
     for (std::size_t k; (k = next.fetch_add(1)) < runs;) {
-      auto& row = rows[k / 2];
       try {
-        if (k % 2 == 0) {
-          row.decel = run_lockstep(scenarios[k / 2], control::Mode::decel, config, keep_trace);
-        } else {
-          row.nominal = run_lockstep(scenarios[k / 2], control::Mode::nominal, config, keep_trace);
-        }
+        run(k);
       } catch (...) {
         const std::lock_guard lock(failure_mutex);
         if (!failure) failure = std::current_exception();
@@ -45,6 +35,19 @@ std::vector<MatrixRow> run_matrix(const std::vector<Scenario>& scenarios, const 
     worker();
   }
   if (failure) std::rethrow_exception(failure);
+}
+
+std::vector<MatrixRow> run_matrix(const std::vector<Scenario>& scenarios, const config::GatewayConfig& config,
+                                  bool keep_trace, unsigned threads) {
+  std::vector<MatrixRow> rows(scenarios.size());
+  for_each_run(2 * scenarios.size(), threads, [&](std::size_t k) {
+    auto& row = rows[k / 2];
+    if (k % 2 == 0) {
+      row.decel = run_lockstep(scenarios[k / 2], control::Mode::decel, config, keep_trace);
+    } else {
+      row.nominal = run_lockstep(scenarios[k / 2], control::Mode::nominal, config, keep_trace);
+    }
+  });
   return rows;
 }
 

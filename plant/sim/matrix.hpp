@@ -3,6 +3,7 @@
 // independent and each is deterministic, so they go to worker threads and
 // come back in matrix order: the same table for any number of threads.
 #include <cstdint>
+#include <functional>
 #include <string_view>
 #include <vector>
 
@@ -17,8 +18,13 @@ struct MatrixRow {
 // How many threads run_matrix uses when asked for `requested`: 0 means one per core.
 unsigned matrix_threads(unsigned requested = 0) noexcept;
 
+// run(0) .. run(runs - 1), each once, on matrix_threads(threads) threads; each
+// thread takes the next index until none is left, so a long run does not hold
+// back the ones queued behind it. The first exception is rethrown once all are done.
+void for_each_run(std::size_t runs, unsigned threads, const std::function<void(std::size_t)>& run);
+
 // One row per scenario, in the order given, on matrix_threads(threads) threads.
-std::vector<MatrixRow> run_matrix(const std::vector<Scenario>& scenarios, const control::Config& config,
+std::vector<MatrixRow> run_matrix(const std::vector<Scenario>& scenarios, const config::GatewayConfig& config,
                                   bool keep_trace, unsigned threads = 0);
 
 // Paper Table 4: valve actions summed over every run of one kind of test

@@ -16,21 +16,45 @@ std::string default_scenario_dir() {
   return (exe.parent_path().parent_path() / "share/brake-gateway/scenarios").string();
 }
 
+config::GatewayConfig load_train(const std::string& file) {
+  return file.empty() ? config::GatewayConfig{} : config::load_gateway_config(file);
+}
+
+void check_train(const Scenario& scenario, const std::string& config_file) {
+  if (config_file.empty() || scenario.train_config.empty()) return;
+  std::error_code error;
+  if (std::filesystem::equivalent(scenario.train_config, config_file, error)) return;
+  throw ScenarioError(scenario.file + ": train.config is " + scenario.train_config.string() + ", not --config " +
+                      config_file);
+}
+
 nlohmann::json metrics_json(const std::string& scenario, const std::string& mode, const Metrics& m) {
-  return {{"scenario", scenario},       {"mode", mode},
-          {"avg_decel_diff", m.avg_decel_diff}, {"max_inst_decel_diff", m.max_inst_decel_diff},
-          {"valve_actions", m.valve_actions},   {"stop_distance_m", m.stop_distance_m},
-          {"stop_time_s", m.stop_time_s},       {"slide_time_s", m.slide_time_s},
-          {"wsp_dumps", m.wsp_dumps},           {"stopped", m.stopped}};
+  return {{"scenario", scenario},
+          {"mode", mode},
+          {"avg_decel_diff", m.avg_decel_diff},
+          {"max_inst_decel_diff", m.max_inst_decel_diff},
+          {"max_inst_decel_diff_after_buildup", m.max_inst_decel_diff_after_buildup},
+          {"avg_decel_diff_jerk_limited", m.avg_decel_diff_jerk_limited},
+          {"max_inst_decel_diff_jerk_limited", m.max_inst_decel_diff_jerk_limited},
+          {"valve_actions", m.valve_actions},
+          {"stop_distance_m", m.stop_distance_m},
+          {"stop_distance_error_m", m.stop_distance_error_m},
+          {"stop_distance_error_pct", m.stop_distance_error_pct},
+          {"stop_time_s", m.stop_time_s},
+          {"slide_time_s", m.slide_time_s},
+          {"wsp_dumps", m.wsp_dumps},
+          {"stopped", m.stopped}};
 }
 
 std::string metrics_line(const std::string& scenario, const std::string& mode, const Metrics& m) {
-  char line[256];
+  char line[512];
   std::snprintf(line, sizeof line,
-                "%s %s: avg_decel_diff %+.4f m/s^2, max_inst_decel_diff %+.4f m/s^2, valve_actions %u, "
-                "stop %.1f m in %.1f s, slide %.1f s, wsp_dumps %u",
-                scenario.c_str(), mode.c_str(), m.avg_decel_diff, m.max_inst_decel_diff, m.valve_actions,
-                m.stop_distance_m, m.stop_time_s, m.slide_time_s, m.wsp_dumps);
+                "%s %s: avg_decel_diff %+.4f m/s^2, max_inst_decel_diff %+.4f m/s^2 (after build-up %+.4f), "
+                "valve_actions %u, stop %.1f m (%+.1f m, %+.2f %% against the ideal train) in %.1f s, slide %.1f s, "
+                "wsp_dumps %u",
+                scenario.c_str(), mode.c_str(), m.avg_decel_diff, m.max_inst_decel_diff,
+                m.max_inst_decel_diff_after_buildup, m.valve_actions, m.stop_distance_m, m.stop_distance_error_m,
+                m.stop_distance_error_pct, m.stop_time_s, m.slide_time_s, m.wsp_dumps);
   return line;
 }
 
@@ -38,6 +62,11 @@ Metrics metrics_from_json(const nlohmann::json& j) {
   Metrics m;
   m.avg_decel_diff = j.value("avg_decel_diff", 0.0);
   m.max_inst_decel_diff = j.value("max_inst_decel_diff", 0.0);
+  m.max_inst_decel_diff_after_buildup = j.value("max_inst_decel_diff_after_buildup", 0.0);
+  m.avg_decel_diff_jerk_limited = j.value("avg_decel_diff_jerk_limited", 0.0);
+  m.max_inst_decel_diff_jerk_limited = j.value("max_inst_decel_diff_jerk_limited", 0.0);
+  m.stop_distance_error_m = j.value("stop_distance_error_m", 0.0);
+  m.stop_distance_error_pct = j.value("stop_distance_error_pct", 0.0);
   m.valve_actions = j.value("valve_actions", 0u);
   m.stop_distance_m = j.value("stop_distance_m", 0.0);
   m.stop_time_s = j.value("stop_time_s", 0.0);

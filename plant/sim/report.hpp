@@ -15,6 +15,13 @@ namespace brake::plant {
 // tree this was built from, else PREFIX/share/brake-gateway/scenarios of the install.
 std::string default_scenario_dir();
 
+// The train given with --config FILE (brake-gatewayd's configuration); the
+// paper's test train when `file` is empty. Throws ScenarioError naming the file, line and key.
+config::GatewayConfig load_train(const std::string& file);
+// A scenario that names its own train may not be run against another --config:
+// ScenarioError when `config_file` is given and is not the scenario's train.config.
+void check_train(const Scenario& scenario, const std::string& config_file);
+
 nlohmann::json metrics_json(const std::string& scenario, const std::string& mode, const Metrics& m);
 std::string metrics_line(const std::string& scenario, const std::string& mode, const Metrics& m);
 // The inverse of metrics_json, for tables of other runs.

@@ -23,7 +23,7 @@ struct Row {
 
 bpl::Metrics run(const char* name, bc::Mode mode) {
   const auto s = bpl::find_scenario(name, BRAKE_SOURCE_DIR "/plant/scenarios");
-  auto m = bpl::run_lockstep(s, mode, bc::paper_test_train()).metrics;
+  auto m = bpl::run_lockstep(s, mode, brake::config::GatewayConfig{}).metrics;
   EXPECT_TRUE(m.stopped) << name;
   return m;
 }
@@ -88,7 +88,7 @@ TEST(Table4, ValveActionsPerKindOfTestRiseNoMoreThanThePapersRates) {
       scenarios.push_back(bpl::find_scenario(std::string(row.scenario), BRAKE_SOURCE_DIR "/plant/scenarios"));
       scenarios.back().seed = seed;
     }
-  const auto rows = bpl::run_matrix(scenarios, bc::paper_test_train(), false);
+  const auto rows = bpl::run_matrix(scenarios, brake::config::GatewayConfig{}, false);
   const auto table = bpl::valve_rates_by_kind(scenarios, rows);
   EXPECT_EQ(table.size(), 6u);
   for (const auto& kind : table) {
@@ -104,7 +104,7 @@ TEST(Matrix, EveryRowIsItsScenariosOwnRunsOnOneThreadAndOnFour) {
   std::vector<bpl::Scenario> scenarios;
   for (const char* name : {"friction-0.5", "ato-1", "antiskid-low-adhesion"})
     scenarios.push_back(bpl::find_scenario(name, BRAKE_SOURCE_DIR "/plant/scenarios"));
-  const auto config = bc::paper_test_train();
+  const auto config = brake::config::GatewayConfig{};
   for (unsigned threads : {1u, 4u}) {
     const auto rows = bpl::run_matrix(scenarios, config, false, threads);
     ASSERT_EQ(rows.size(), scenarios.size());

@@ -3,6 +3,7 @@
 // loop, exchanging every control period the frames the bus would carry.
 #include <vector>
 
+#include "brake/config/gateway_config.hpp"
 #include "brake/control/controller.hpp"
 #include "brake/plant/metrics.hpp"
 #include "brake/plant/scenario.hpp"
@@ -18,7 +19,8 @@ struct RunResult {
   std::vector<TracePoint> trace;  // one point per control period when asked for
 };
 
-RunResult run_lockstep(const Scenario& scenario, control::Mode mode, const control::Config& config,
+// The scenario on its own train (train.config) when it names one, else on `config`'s.
+RunResult run_lockstep(const Scenario& scenario, control::Mode mode, const config::GatewayConfig& config,
                        bool keep_trace = false);
 
 }  // namespace brake::plant

@@ -74,6 +74,11 @@ Scenario find_scenario(const std::string& name_or_file, const std::filesystem::p
 // The file of find_scenario(name_or_file, dir); ScenarioError when there is none.
 std::filesystem::path scenario_file(const std::string& name_or_file, const std::filesystem::path& dir);
 
+// What the scenario's brake command asks of `train` at this time after
+// initiation and this speed: Table 1's curve, fast, emergency or ATO's step.
+double demanded_decel_mps2(const Scenario& scenario, const control::TrainConfig& train, double time_s,
+                           double speed_mps) noexcept;
+
 // The train a run of `scenario` simulates: its own, else `fallback`.
 const config::GatewayConfig& train_of(const Scenario& scenario, const config::GatewayConfig& fallback);
 

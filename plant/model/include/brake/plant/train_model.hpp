@@ -84,7 +84,6 @@ class TrainModel {
     bool wsp_dumping = false;
   };
   double backup_pressure_pa(std::size_t bogie) const noexcept;
-  double demanded_decel_mps2() const noexcept;
   double transducer_pa(std::size_t bogie, double pressure_pa) noexcept;
   void start_faults() noexcept;
   void update_sensors() noexcept;
