@@ -6,12 +6,14 @@ project=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 build_dir=${BUILD_DIR:-$project/build}
 
 # Build and run-time needs, including the vcan VM harness (qemu, busybox,
-# can-utils, cpio) and the tools the tests drive (iproute2, systemd-analyze).
+# can-utils, cpio), the tools the tests drive (iproute2, systemd-analyze, and
+# util-linux's setpriv and prlimit), and `file`, which CPack's shlibdeps step
+# runs on every binary of the package.
 brake_packages=(
-  build-essential cmake pkg-config git
+  build-essential cmake pkg-config git file
   libboost-dev libspdlog-dev libfmt-dev libgtest-dev libgmock-dev
   libsystemd-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
-  qemu-system-x86 busybox-static can-utils cpio iproute2 systemd
+  qemu-system-x86 busybox-static can-utils cpio iproute2 systemd util-linux
 )
 # The sanitizer and fuzzing build (scripts/test, scripts/fuzz).
 sanitize_packages=(clang libclang-rt-14-dev)

@@ -316,13 +316,33 @@ TEST_F(System, ReadyStatusAndWatchdogArriveOnTheNotifySocketAndStoppingOnSigterm
 
 namespace {
 
+// The daemon and its configuration where `nobody` can read them: a checkout
+// may live where only root can (/root is mode 700 on a fresh machine).
+struct ReadableCopy {
+  std::string dir = "/tmp/system-test-unprivileged-XXXXXX";
+  ReadableCopy() {
+    if (!mkdtemp(dir.data())) throw std::runtime_error("mkdtemp: " + dir);
+    std::filesystem::permissions(dir, std::filesystem::perms(0755));
+    std::filesystem::copy_file(BRAKE_GATEWAYD, dir + "/brake-gatewayd");
+    std::filesystem::copy_file(kConfig, dir + "/brake-gateway.toml");
+  }
+  ~ReadableCopy() { std::filesystem::remove_all(dir); }
+};
+const std::string& readable_copy() {
+  static const ReadableCopy copy;
+  return copy.dir;
+}
+
 // brake-gatewayd as `nobody`, with the resource limits the unit gives it (or none).
 Process unprivileged_gatewayd(const std::string& name, bool with_limits) {
   std::vector<std::string> argv;
   if (with_limits) argv = {"prlimit", "--rtprio=90:90", "--memlock=67108864:67108864"};
-  for (const char* a : {"setpriv", "--reuid=65534", "--regid=65534", "--clear-groups", "--", BRAKE_GATEWAYD,
-                        "--config", BRAKE_SOURCE_DIR "/systemd/brake-gateway.toml", "--interface", kIface})
-    argv.emplace_back(a);
+  const auto dir = readable_copy();
+  for (const std::string& a : {std::string("setpriv"), std::string("--reuid=65534"), std::string("--regid=65534"),
+                               std::string("--clear-groups"), std::string("--"), dir + "/brake-gatewayd",
+                               std::string("--config"), dir + "/brake-gateway.toml", std::string("--interface"),
+                               std::string(kIface)})
+    argv.push_back(a);
   if (!with_limits) argv.insert(argv.begin(), {"prlimit", "--rtprio=0:0", "--memlock=65536:65536"});
   return Process(argv, tmp(name));
 }
