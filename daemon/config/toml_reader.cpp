@@ -28,7 +28,8 @@ std::string read_file(const std::filesystem::path& file) {
 }
 
 void Reader::fail(const toml::node* node, const std::string& key, const std::string& what) const {
-  if (!node) throw ConfigError(file_ + ": " + key + ": " + what);
+  // A node without a source (copied, or made by a campaign) has no line to give.
+  if (!node || node->source().begin.line == 0) throw ConfigError(file_ + ": " + key + ": " + what);
   throw ConfigError(file_ + ":" + std::to_string(node->source().begin.line) + ": " + key + ": " + what);
 }
 

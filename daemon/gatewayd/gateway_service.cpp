@@ -24,15 +24,6 @@ std::vector<socketcan::Filter> input_filters() {
   return filters;
 }
 
-const char* mode_name(control::Mode mode) {
-  switch (mode) {
-    case control::Mode::nominal: return "nominal";
-    case control::Mode::decel: return "decel";
-    case control::Mode::pi: return "pi";
-  }
-  return "?";
-}
-
 // "command_stale speed_stale", or "none" without faults; no heap.
 std::array<char, 192> fault_text(std::uint16_t flags) {
   std::array<char, 192> out{};
@@ -180,7 +171,7 @@ void GatewayService::report(double now_s) {
     last_status_s_ = now_s;
     std::snprintf(status_text_.data(), status_text_.size(),
                   "mode=%s%s faults=%s rejected=%" PRIu64 " overruns=%" PRIu64 " bus_errors=%" PRIu64,
-                  mode_name(status.mode), status.degraded ? "(degraded)" : "", fault_text(flags).data(), rejected.total(),
+                  mode_name(status.mode).data(), status.degraded ? "(degraded)" : "", fault_text(flags).data(), rejected.total(),
                   counters.overruns, counters.bus_errors);
     if (ready_) notifier_.status(status_text_.data());
   }

@@ -67,7 +67,7 @@ std::vector<std::string> known_keys() {
 
 }  // namespace
 
-Scenario parse_scenario(const toml::table& root, const std::string& file_name) {
+Scenario parse_scenario(const toml::table& root, const std::string& file_name, const TrainLoader& load_train) {
   const config::Reader r(root, file_name);
   static const std::vector<std::string> keys = known_keys();
   r.only_known_keys(keys);
@@ -81,7 +81,8 @@ Scenario parse_scenario(const toml::table& root, const std::string& file_name) {
   if (const auto train = r.text("train.config", ""); !train.empty()) {
     s.train_config = std::filesystem::path(file_name).parent_path() / train;
     try {
-      s.train = std::make_shared<const config::GatewayConfig>(config::load_gateway_config(s.train_config));
+      s.train = load_train ? load_train(s.train_config)
+                           : std::make_shared<const config::GatewayConfig>(config::load_gateway_config(s.train_config));
     } catch (const config::ConfigError& e) {
       r.fail("train.config", e.what());
     }

@@ -1,6 +1,7 @@
 // brake-sim: the plant and the daemon's controller in lockstep, no CAN.
 //   brake-sim [--config FILE] --scenario NAME|FILE --mode nominal|decel|pi [--json] [--csv FILE] [--plot FILE]
 //   brake-sim [--config FILE] --all [--json] [--plot-dir DIR] [--jobs N]
+//   brake-sim [--config FILE] --campaign NAME|FILE [--json] [--plot FILE.svg] [--worst DIR] [--jobs N]
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
@@ -10,6 +11,8 @@
 #include <map>
 
 #include "brake/plant/lockstep.hpp"
+#include "campaign_report.hpp"
+#include "heat_map_svg.hpp"
 #include "matrix.hpp"
 #include "paper_figures.hpp"
 #include "report.hpp"
@@ -90,6 +93,39 @@ int run_all(const std::filesystem::path& dir, const std::string& config_file, bo
   return 0;
 }
 
+int run_campaign(const std::string& name_or_file, const std::string& config_file, const std::string& scenario_dir,
+                 bool json, const std::string& plot, const std::string& worst_dir, unsigned jobs) {
+  const auto train = bpl::load_train(config_file);
+  std::filesystem::path file(name_or_file);
+  if (!std::filesystem::is_regular_file(file)) file = std::filesystem::path(bpl::default_campaign_dir()) / (name_or_file + ".toml");
+  const auto campaign = bpl::load_campaign(file, scenario_dir, train);
+  for (const auto& base : campaign.bases) bpl::check_train(bpl::load_scenario(base.file), config_file);
+  if (!plot.empty() && campaign.plot_x.empty())
+    throw bpl::ScenarioError(file.string() + ": --plot needs [plot] x and y (two grid parameters)");
+  jobs = bpl::matrix_threads(jobs);
+  const auto start = std::chrono::steady_clock::now();
+  const auto results = bpl::run_campaign(campaign, train, jobs);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const auto summary = bpl::summarise(campaign, results);
+  if (json) {
+    for (std::size_t i = 0; i < results.size(); ++i) std::cout << bpl::campaign_run_json(campaign, i, results[i]).dump() << "\n";
+  } else {
+    std::printf("campaign %s: %zu base scenario(s) x %zu combination(s) x %zu draw(s) x %zu seed(s) x %zu mode(s) = "
+                "%zu runs in %.1f s on %u threads (%.0f runs/s)\n\n",
+                campaign.name.c_str(), campaign.bases.size(), campaign.combinations(), campaign.draws,
+                campaign.seeds.size(), campaign.modes.size(), results.size(), wall, jobs,
+                static_cast<double>(results.size()) / wall);
+    bpl::print_campaign_summary(std::cout, campaign, summary);
+  }
+  if (!plot.empty()) {
+    std::ofstream(plot) << bpl::heat_map_svg("campaign " + campaign.name,
+                                             bpl::heat_map(campaign, results, campaign.plot_x, campaign.plot_y));
+  }
+  if (!worst_dir.empty())
+    for (const auto& f : bpl::write_worst_cases(worst_dir, campaign, summary)) std::cerr << "worst case: " << f.string() << "\n";
+  return 0;
+}
+
 // Rows from other runs' metrics (brake-plant --json over CAN), one line per
 // run; a scenario gets a row when both its decel and nominal runs are there.
 int print_rows_from(const std::string& file) {
@@ -120,7 +156,7 @@ int print_rows_from(const std::string& file) {
 
 int main(int argc, char** argv) {
   CLI::App app{"brake-sim: the train model and the gateway's controller in lockstep, without CAN"};
-  std::string scenario_name, mode_text = "decel", csv, plot, plot_dir, config_file;
+  std::string scenario_name, mode_text = "decel", csv, plot, plot_dir, config_file, campaign, worst_dir;
   std::string scenario_dir = bpl::default_scenario_dir();
   bool all = false, json = false;
   unsigned jobs = 0;
@@ -129,9 +165,12 @@ int main(int argc, char** argv) {
                  "Simulate the train of this brake-gatewayd configuration (default: the paper's test train)");
   app.add_option("--mode", mode_text, "Control mode")->check(CLI::IsMember({"nominal", "decel", "pi"}));
   app.add_flag("--all", all, "Run every paper scenario in nominal and decel modes");
+  app.add_option("--campaign", campaign, "Run a campaign (name in plant/campaigns or a file) and summarise it");
+  app.add_option("--worst", worst_dir, "With --campaign: write each mode's worst case of each metric as a scenario here");
   app.add_flag("--json", json, "One JSON object per run");
   app.add_option("--csv", csv, "Write the trace of the run as CSV");
-  app.add_option("--plot", plot, "Write an SVG plot of deceleration against time for all three modes");
+  app.add_option("--plot", plot,
+                 "Write an SVG plot of deceleration against time for all three modes; with --campaign, its heat map");
   app.add_option("--plot-dir", plot_dir, "With --all: one SVG per scenario in this directory");
   app.add_option("--jobs", jobs, "With --all: runs at once (default: one per core)")->check(CLI::NonNegativeNumber);
   app.add_option("--scenario-dir", scenario_dir, "Where scenario names are looked up");
@@ -142,6 +181,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     if (all) return run_all(scenario_dir, config_file, json, plot_dir, jobs);
+    if (!campaign.empty()) return run_campaign(campaign, config_file, scenario_dir, json, plot, worst_dir, jobs);
     if (!rows_from.empty()) return print_rows_from(rows_from);
     if (!plot_traces.empty()) {
       if (plot.empty()) throw bpl::ScenarioError("--plot-trace needs --plot FILE");

@@ -7,14 +7,23 @@
 
 namespace brake::plant {
 
-std::string default_scenario_dir() {
-  if (const char* dir = std::getenv("BRAKE_SCENARIO_DIR")) return dir;
-  if (std::filesystem::is_directory(BRAKE_SOURCE_SCENARIO_DIR)) return BRAKE_SOURCE_SCENARIO_DIR;
-  // Installed: PREFIX/bin/brake-sim next to PREFIX/share/brake-gateway/scenarios.
+namespace {
+
+// $VARIABLE, else plant/FOLDER of the source tree this was built from, else
+// PREFIX/share/brake-gateway/FOLDER beside the installed PREFIX/bin/brake-sim.
+std::string data_dir(const char* variable, const std::string& folder) {
+  if (const char* dir = std::getenv(variable)) return dir;
+  const auto source = std::filesystem::path(BRAKE_SOURCE_PLANT_DIR) / folder;
+  if (std::filesystem::is_directory(source)) return source.string();
   std::error_code error;
   const auto exe = std::filesystem::read_symlink("/proc/self/exe", error);
-  return (exe.parent_path().parent_path() / "share/brake-gateway/scenarios").string();
+  return (exe.parent_path().parent_path() / "share/brake-gateway" / folder).string();
 }
+
+}  // namespace
+
+std::string default_scenario_dir() { return data_dir("BRAKE_SCENARIO_DIR", "scenarios"); }
+std::string default_campaign_dir() { return data_dir("BRAKE_CAMPAIGN_DIR", "campaigns"); }
 
 config::GatewayConfig load_train(const std::string& file) {
   return file.empty() ? config::GatewayConfig{} : config::load_gateway_config(file);

@@ -14,6 +14,8 @@ namespace brake::plant {
 // Where scenario names are looked up: $BRAKE_SCENARIO_DIR, else the source
 // tree this was built from, else PREFIX/share/brake-gateway/scenarios of the install.
 std::string default_scenario_dir();
+// The same for campaigns: $BRAKE_CAMPAIGN_DIR, plant/campaigns, share/brake-gateway/campaigns.
+std::string default_campaign_dir();
 
 // The train given with --config FILE (brake-gatewayd's configuration); the
 // paper's test train when `file` is empty. Throws ScenarioError naming the file, line and key.

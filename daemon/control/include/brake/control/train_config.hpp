@@ -3,7 +3,9 @@
 // tuning. SI units throughout; the paper's test train is the default.
 #include <array>
 #include <cstddef>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "brake/control/curve.hpp"
@@ -17,6 +19,14 @@ inline constexpr std::size_t kMaxBogies = kMaxCars * kBogiesPerCar;
 inline constexpr double kGravity = 9.80665;
 
 enum class Mode : unsigned char { nominal, decel, pi };
+// The modes as the configuration and the command lines spell them, in enum order.
+inline constexpr std::array<std::string_view, 3> kModeNames = {"nominal", "decel", "pi"};
+constexpr std::string_view mode_name(Mode mode) noexcept { return kModeNames[static_cast<std::size_t>(mode)]; }
+constexpr std::optional<Mode> mode_from_name(std::string_view name) noexcept {
+  for (std::size_t i = 0; i < kModeNames.size(); ++i)
+    if (kModeNames[i] == name) return static_cast<Mode>(i);
+  return std::nullopt;
+}
 // What beta_hat_final may do while an axle slides: hold (default), or rise
 // and hold as the paper words it (section 4.2).
 enum class SlideRule : unsigned char { hold, rise_or_hold };

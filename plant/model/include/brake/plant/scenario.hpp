@@ -3,6 +3,7 @@
 // sensors report, the track, and the brake command. Parsed from TOML files
 // (plant/scenarios/*.toml, schema in plant/scenarios/README.md).
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -67,7 +68,9 @@ using ScenarioError = config::ConfigError;
 // Throws ScenarioError "FILE:LINE: KEY: what is wrong". A train.config is
 // read relative to the folder of `file_name`.
 Scenario parse_scenario(std::string_view toml_text, const std::string& file_name);
-Scenario parse_scenario(const toml::table& root, const std::string& file_name);
+// `load_train` reads a train.config (given the resolved path); campaigns pass one that reads each file once.
+using TrainLoader = std::function<std::shared_ptr<const config::GatewayConfig>(const std::filesystem::path&)>;
+Scenario parse_scenario(const toml::table& root, const std::string& file_name, const TrainLoader& load_train = {});
 Scenario load_scenario(const std::filesystem::path& file);
 // NAME (looked up in `dir` as NAME.toml) or a path to a file.
 Scenario find_scenario(const std::string& name_or_file, const std::filesystem::path& dir);

@@ -1,0 +1,25 @@
+#pragma once
+// brake-sim --campaign's shell: every run through run_lockstep on the
+// matrix's threads, then the summary table, the runs as JSON lines and the
+// worst cases as scenario files that brake-sim --scenario reruns.
+#include <filesystem>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "brake/plant/campaign_summary.hpp"
+
+namespace brake::plant {
+
+// results[i] is run i's; runs whose scenario names no train run on `train`.
+std::vector<Metrics> run_campaign(const Campaign& campaign, const config::GatewayConfig& train, unsigned threads);
+
+void print_campaign_summary(std::ostream& out, const Campaign& campaign, const std::vector<ModeSummary>& summary);
+nlohmann::json campaign_run_json(const Campaign& campaign, std::size_t run, const Metrics& metrics);
+// One scenario file per mode and metric, the run of its worst value: DIR/CAMPAIGN-MODE-METRIC.toml. Returns the files.
+std::vector<std::filesystem::path> write_worst_cases(const std::filesystem::path& dir, const Campaign& campaign,
+                                                     const std::vector<ModeSummary>& summary);
+
+}  // namespace brake::plant
