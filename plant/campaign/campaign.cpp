@@ -21,17 +21,27 @@ void set_path(toml::table& table, std::string_view dotted, const toml::node& val
   value.visit([&](const auto& v) { t->insert_or_assign(dotted, v); });
 }
 
+}  // namespace
+
+// TOML as a person writes it: 0.3, not 0.29999999999999999; "AW0" in double quotes.
+toml::format_flags readable_toml() noexcept {
+  return (toml::toml_formatter::default_flags | toml::format_flags::relaxed_float_precision) &
+         ~toml::format_flags::allow_literal_strings;
+}
+
+namespace {
+
 std::string text_of(const toml::node& node) {
   std::ostringstream s;
-  node.visit([&](const auto& v) { s << v; });
-  return s.str();
+  if (node.is_table()) s << toml::toml_formatter(node, readable_toml() | toml::format_flags::terse_key_value_pairs);
+  else node.visit([&](const auto& v) { s << toml::toml_formatter(toml::array{v}, readable_toml()); });
+  std::string text = s.str();
+  return node.is_table() ? text : text.substr(2, text.size() - 4);  // "[ x ]" -> "x"
 }
 
 std::uint64_t mix(std::uint64_t h, std::uint64_t v) { return (h ^ v) * 0x100000001B3ull + 0x9E3779B97F4A7C15ull; }
 
 }  // namespace
-
-std::string_view mode_name(control::Mode mode) noexcept { return control::mode_name(mode); }
 
 std::size_t Campaign::combinations() const noexcept {
   std::size_t n = 1;
@@ -67,7 +77,8 @@ double Campaign::random_value(const CampaignRun& run, std::size_t r) const noexc
   // Every run but the other modes of the same train draws values of its own.
   std::uint64_t h = mix(mix(mix(mix(mix(random_seed, run.base), run.combination), run.draw), run.seed), r);
   GaussianNoise draw(h);
-  return random[r].lo + (random[r].hi - random[r].lo) * draw.uniform();
+  // Six significant digits, so that what the listing shows is the value that ran.
+  return std::stod(config::format_number(random[r].lo + (random[r].hi - random[r].lo) * draw.uniform()));
 }
 
 toml::table Campaign::scenario_table(const CampaignRun& run) const {

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 
 #include "brake/plant/lockstep.hpp"
 #include "matrix.hpp"
@@ -97,9 +98,15 @@ std::vector<std::filesystem::path> write_worst_cases(const std::filesystem::path
       // Written elsewhere than its base, the scenario names its train by an absolute path.
       if (auto* train = table.at_path("train.config").as_string())
         *train = std::filesystem::absolute(c.bases[run.base].file.parent_path() / train->get()).string();
+      // Short numbers where they read back as the same document, else every digit: the rerun must be this run.
+      std::ostringstream text;
+      text << toml::toml_formatter(table, readable_toml());
+      if (toml::parse(text.str()) != table) {
+        text.str("");
+        text << toml::toml_formatter(table);
+      }
       files.push_back(dir / (name + ".toml"));
-      std::ofstream out(files.back());
-      out << toml::toml_formatter(table) << "\n";
+      std::ofstream(files.back()) << text.str() << "\n";
     }
   return files;
 }

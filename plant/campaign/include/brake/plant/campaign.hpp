@@ -95,6 +95,7 @@ Campaign parse_campaign(std::string_view toml_text, const std::string& file_name
 Campaign load_campaign(const std::filesystem::path& file, const std::filesystem::path& scenario_dir,
                        const config::GatewayConfig& train);
 
-std::string_view mode_name(control::Mode mode) noexcept;
+// How campaigns write TOML (values, worst-case scenarios): floats as short as they read back, strings in "".
+toml::format_flags readable_toml() noexcept;
 
 }  // namespace brake::plant
