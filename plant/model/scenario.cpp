@@ -56,7 +56,8 @@ std::vector<std::string> known_keys() {
                                 "friction.constant", "friction.at_zero", "friction.per_kmh",
                                 "track.gradient_per_mille", "adhesion.mu", "command.mode", "command.level",
                                 "command.ato", "sensors.pressure_gain", "sensors.pressure_offset_kpa",
-                                "sensors.ed_feedback_gain", "sensors.seed"};
+                                "sensors.ed_feedback_gain", "sensors.seed", "bus.bitrate_kbps",
+                                "bus.gateway_phase_ms"};
   for (const auto& d : kDeviationKeys) {
     k.push_back("actual." + std::string(d.name));
     k.push_back("actual." + std::string(d.name) + ".*");
@@ -120,6 +121,9 @@ Scenario parse_scenario(const toml::table& root, const std::string& file_name, c
   s.pressure_offset_pa = r.number("sensors.pressure_offset_kpa", 0, -100, 100) * 1e3;
   s.ed_feedback_gain = r.number("sensors.ed_feedback_gain", 1.0, 0.5, 1.5);
   s.seed = static_cast<unsigned>(r.number("sensors.seed", 1, 0, 1e9));
+  s.bus_bitrate_bps = 1e3 * r.number("bus.bitrate_kbps", 0, 0, 8000);
+  if (s.bus_bitrate_bps > 0 && s.bus_bitrate_bps < 10e3) r.fail("bus.bitrate_kbps", "0 (ideal) or 10 to 8000 kbit/s");
+  s.gateway_phase_s = 1e-3 * static_cast<double>(r.integer("bus.gateway_phase_ms", 0, 0, 99));
   for (std::size_t i = 0; i < kDeviations; ++i) {
     const auto& d = kDeviationKeys[i];
     s.actual[i] = per_element(r, "actual." + std::string(d.name), d.lo, d.hi);

@@ -4,9 +4,15 @@
 // frame, 80 + 10*len for an extended one (stuff bits included).
 #include <cstddef>
 
+#include "brake/proto/frame.hpp"
+
 namespace brake::proto {
 
 constexpr unsigned worst_case_frame_bits(bool extended, unsigned len) { return (extended ? 80u : 55u) + 10u * len; }
+// The bits this data frame takes on the wire, stuff bits of its own content
+// included (canframelen's exact mode): SOF to the CRC stuffed, then CRC
+// delimiter, ACK, ACK delimiter, end of frame and interframe space.
+unsigned frame_bits(const Frame& frame) noexcept;
 
 struct Direction {
   std::size_t frames_per_period = 0;

@@ -61,6 +61,12 @@ struct Scenario {
   Deviations variation;
 
   double time_limit_s = 200;
+
+  // The bus in lockstep: 0 is ideal (vcan: every frame arrives as it is
+  // sent); else frames take their wire time at this bitrate, in arbitration
+  // order. The gateway's period starts this long after the train's nodes send.
+  double bus_bitrate_bps = 0;
+  double gateway_phase_s = 0;
 };
 
 using ScenarioError = config::ConfigError;
