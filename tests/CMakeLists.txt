@@ -11,7 +11,7 @@ target_compile_definitions(unit_tests PRIVATE BRAKE_SOURCE_DIR="${PROJECT_SOURCE
 gtest_discover_tests(unit_tests PROPERTIES LABELS unit)
 
 # Scenario tests (label scenario): the paper's matrix in lockstep, regression bounds.
-add_executable(scenario_tests scenario/matrix_test.cpp)
+add_executable(scenario_tests scenario/matrix_test.cpp scenario/real_train_test.cpp)
 target_link_libraries(scenario_tests PRIVATE brake_plant brake_report brake_warnings GTest::gtest_main)
 target_compile_definitions(scenario_tests PRIVATE BRAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(scenario_tests PROPERTIES LABELS scenario)

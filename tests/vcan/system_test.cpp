@@ -4,6 +4,8 @@
 #include <sys/socket.h>
 #include <sys/un.h>
 
+#include <regex>
+
 #include "system_fixture.hpp"
 
 namespace bp = brake::proto;
@@ -72,6 +74,85 @@ TEST_P(ClosedLoop, Friction05AgreesWithBrakeSimAndTheWholeCandumpDecodesWithoutE
 }
 
 INSTANTIATE_TEST_SUITE_P(Modes, ClosedLoop, ::testing::Values("nominal", "decel"));
+
+// The largest train the protocol carries, configured once for the daemon,
+// brake-plant and brake-sim, on a bus with the timing of 1 Mbit/s: netem
+// serialises every frame on vcan0 at its wire time (a can_frame is 16 bytes
+// on vcan, about 115 bits on the wire, so 1 Mbit/s is 128/115 of it), and
+// the lockstep models the same bus ([bus] bitrate_kbps, arbitration order).
+TEST_F(System, EightCarAllMotorTrainOnA1MbitBusClosesTheLoopAndAgreesWithBrakeSim) {
+  const std::string train = BRAKE_SOURCE_DIR "/plant/trains/eight-car-all-motor.toml";
+  const auto scenario = tmp("friction-0.5-1mbit.toml");
+  std::ofstream(scenario) << "name = \"friction-0.5-1mbit\"\n[train]\nload = \"AW3\"\n[friction]\nconstant = 0.5\n"
+                             "[command]\nmode = \"service\"\n[bus]\nbitrate_kbps = 1000\n";
+  run(std::string("tc qdisc add dev ") + kIface + " root netem rate 1113kbit");
+  BusRecorder bus;
+  auto gw = Process({BRAKE_GATEWAYD, "--config", train, "--interface", kIface, "--mode", "decel"}, tmp("gatewayd-8car"));
+  std::this_thread::sleep_for(500ms);
+  auto plant8 = Process({BRAKE_PLANT, "--config", train, "--interface", kIface, "--scenario", scenario, "--json"},
+                        tmp("plant-8car"));
+  const int plant_rc = plant8.wait();
+  gw.signal(SIGTERM);
+  EXPECT_EQ(gw.wait(5s), 0) << gw.err();
+  run(std::string("tc qdisc del dev ") + kIface + " root");
+  ASSERT_EQ(plant_rc, 0) << plant8.err();
+  const auto can = last_json_line(plant8.out());
+  EXPECT_TRUE(can["stopped"].get<bool>());
+  EXPECT_EQ(can["mode"], "decel");
+
+  // Every bogie unit and traction unit of the eight cars was on the bus, and
+  // from the first feedback to the last the gateway never found one stale.
+  const auto frames = bus.frames();
+  std::map<std::uint32_t, std::size_t> per_id;
+  double first_input = 0, last_input = 0;
+  for (const auto& s : frames) {
+    ++per_id[s.frame.id];
+    if (!from_train(s.frame)) continue;
+    if (first_input == 0) first_input = s.time_s;
+    last_input = s.time_s;
+  }
+  for (std::uint32_t id = 0x200; id < 0x210; ++id) EXPECT_GT(per_id[id], 1000u) << std::hex << id;
+  for (std::uint32_t id = 0x300; id < 0x308; ++id) EXPECT_GT(per_id[id], 1000u) << std::hex << id;
+  for (std::uint32_t id = 0x400; id < 0x408; ++id) EXPECT_GT(per_id[id], 1000u) << std::hex << id;
+  constexpr unsigned kStale = bp::fault_command_stale | bp::fault_speed_stale | bp::fault_pressure_stale |
+                              bp::fault_load_stale | bp::fault_ed_stale;
+  std::size_t health = 0, stale = 0;
+  for (const auto& s : frames) {
+    if (s.frame.id != 0x501 || s.time_s < first_input + 0.2 || s.time_s > last_input) continue;
+    ++health;
+    const auto d = decode(s.frame);
+    ASSERT_TRUE(d);
+    stale += (static_cast<unsigned>(d->values[bp::gateway_health::fault_flags]) & kStale) != 0;
+  }
+  EXPECT_GT(health, 1000u);
+  // Under TCG a process now and then runs a period late (the host's doing,
+  // reported by both); a stale input or a backup period is allowed only
+  // where one did: each late period can leave at most two reports.
+  auto plant_count = [&](const std::string& what) {  // "brake-plant: 8 periods ran late"
+    std::smatch m;
+    const auto err = plant8.err();
+    return std::regex_search(err, m, std::regex("brake-plant: ([0-9]+) " + what)) ? std::stoul(m[1]) : 0ul;
+  };
+  const std::size_t late_periods = plant_count("periods ran late") + exit_count(gw.err(), "overruns");
+  const std::size_t backup = plant_count("periods braked on local backup");
+  std::cout << "late periods " << late_periods << ", stale reports " << stale << ", backup periods " << backup << "\n";
+  EXPECT_LE(stale, 2 * late_periods) << "stale inputs while the train ran, with no late period to explain them";
+  EXPECT_LE(backup, late_periods) << plant8.err();
+
+  Process sim({BRAKE_SIM, "--config", train, "--scenario", scenario, "--mode", "decel", "--json"}, tmp("sim-8car"));
+  ASSERT_EQ(sim.wait(), 0) << sim.err();
+  const auto lockstep = last_json_line(sim.out());
+  std::cout << "CAN:      " << can.dump() << "\nlockstep: " << lockstep.dump() << "\n";
+  // The tolerances of the 2-car closed loop above.
+  const double can_max = std::abs(can["max_inst_decel_diff"].get<double>());
+  const double sim_max = std::abs(lockstep["max_inst_decel_diff"].get<double>());
+  EXPECT_LE(can_max, sim_max + 0.03);
+  EXPECT_GE(can_max, sim_max - 0.05);
+  EXPECT_LE(can_max, 0.12);
+  EXPECT_NEAR(can["stop_distance_m"].get<double>(), lockstep["stop_distance_m"].get<double>(),
+              0.02 * lockstep["stop_distance_m"].get<double>());
+  EXPECT_NEAR(can["avg_decel_diff"].get<double>(), lockstep["avg_decel_diff"].get<double>(), 0.03);
+}
 
 // ---- faults -------------------------------------------------------------------------
 

@@ -1,0 +1,120 @@
+// Beyond the paper's bench: a configured 8-car train, the bus's timing,
+// campaigns (each run is its scenario run alone), and the metrics the paper
+// does not have, against physics.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "brake/plant/lockstep.hpp"
+#include "campaign_report.hpp"
+#include "report.hpp"
+
+namespace bc = brake::control;
+namespace bpl = brake::plant;
+
+namespace {
+
+const std::string kScenarios = BRAKE_SOURCE_DIR "/plant/scenarios";
+const std::string kEightCars = BRAKE_SOURCE_DIR "/plant/trains/eight-car-all-motor.toml";
+
+bpl::Metrics run(const bpl::Scenario& s, bc::Mode mode, const brake::config::GatewayConfig& train = {}) {
+  return bpl::run_lockstep(s, mode, train).metrics;
+}
+
+bpl::Scenario with(const std::string& name, const std::string& extra) {
+  return bpl::parse_scenario(brake::config::read_file(kScenarios + "/" + name + ".toml") + extra,
+                             kScenarios + "/" + name + ".toml");
+}
+
+}  // namespace
+
+TEST(ConfiguredTrain, EightCarsAllMotorCloseTheLoopOnFriction05AsTheTwoCarTrainDoes) {
+  const auto eight = brake::config::load_gateway_config(kEightCars);
+  ASSERT_EQ(eight.control.train.car_count, 8u);
+  const auto s = bpl::find_scenario("friction-0.5", kScenarios);
+  const auto d = run(s, bc::Mode::decel, eight), n = run(s, bc::Mode::nominal, eight);
+  EXPECT_TRUE(d.stopped && n.stopped);
+  EXPECT_LE(std::abs(d.avg_decel_diff), 0.1);
+  EXPECT_LE(std::abs(d.max_inst_decel_diff), 0.12);
+  // The open-loop error is the friction's (0.5 against 0.34/0.36), whatever the train's length.
+  const auto n2 = run(s, bc::Mode::nominal);
+  EXPECT_NEAR(n.avg_decel_diff, n2.avg_decel_diff, 0.06);
+  EXPECT_GT(n.avg_decel_diff, 0.3);
+  // Sixteen bogies, each with its valves working.
+  EXPECT_GT(d.valve_actions, 4 * run(s, bc::Mode::decel).valve_actions / 2);
+  // A scenario naming the 8-car train runs on it without being told.
+  const auto named = bpl::parse_scenario("name = \"friction-0.5\"\n[train]\nconfig = \"" + kEightCars +
+                                             "\"\nload = \"AW3\"\n[friction]\nconstant = 0.5\n",
+                                         "f.toml");
+  EXPECT_EQ(bpl::metrics_json("f", "decel", run(named, bc::Mode::decel)), bpl::metrics_json("f", "decel", d));
+}
+
+TEST(BusTiming, A1MbitBusMovesTheEightCarDecelMetricsLittle) {
+  const auto eight = brake::config::load_gateway_config(kEightCars);
+  const auto ideal = run(bpl::find_scenario("friction-0.5", kScenarios), bc::Mode::decel, eight);
+  for (const char* bus : {"bitrate_kbps = 1000\ngateway_phase_ms = 0\n", "bitrate_kbps = 1000\ngateway_phase_ms = 5\n",
+                          "bitrate_kbps = 500\ngateway_phase_ms = 5\n"}) {
+    const auto timed = run(with("friction-0.5", std::string("[bus]\n") + bus), bc::Mode::decel, eight);
+    EXPECT_TRUE(timed.stopped) << bus;
+    EXPECT_NEAR(timed.avg_decel_diff, ideal.avg_decel_diff, 0.01) << bus;
+    EXPECT_NEAR(timed.max_inst_decel_diff, ideal.max_inst_decel_diff, 0.03) << bus;
+    EXPECT_NEAR(timed.stop_distance_m, ideal.stop_distance_m, 0.005 * ideal.stop_distance_m) << bus;
+  }
+}
+
+// Fast braking asks a constant 1.2 m/s^2, reached at the jerk limit of 1 m/s^3
+// in 1.2 s: the ideal train loses 0.72 m/s and travels v0*1.2 - 0.288 m on
+// the ramp, then v1^2 / 2.4 m.
+TEST(Metrics, TheIdealTrainFollowsTheJerkLimitedTargetExactly) {
+  const auto s = bpl::parse_scenario("name = \"fast\"\n[train]\ninitial_speed_kmh = 100\n[command]\nmode = \"fast\"\n",
+                                     "fast.toml");
+  const auto m = run(s, bc::Mode::nominal);
+  const double v0 = 100 / 3.6, v1 = v0 - 0.72;
+  const double ideal = v0 * 1.2 - 0.288 + v1 * v1 / 2.4;
+  EXPECT_NEAR(m.stop_distance_m - m.stop_distance_error_m, ideal, 0.05);
+  EXPECT_NEAR(m.stop_distance_error_pct, 100 * m.stop_distance_error_m / ideal, 0.01);
+  // The real train's brakes need time to build up: it stops later than the ideal one.
+  EXPECT_GT(m.stop_distance_error_m, 5);
+}
+
+TEST(Metrics, AfterTheBuildUpCountsTheDecelModesSwitchOnAndContainsTheWindowFrom8s) {
+  for (const char* name : {"friction-0.5", "uphill-25", "ato-1", "table2-fast-blended"}) {
+    const auto s = bpl::find_scenario(name, kScenarios);
+    for (auto mode : {bc::Mode::decel, bc::Mode::nominal}) {
+      const auto m = run(s, mode);
+      EXPECT_GE(std::abs(m.max_inst_decel_diff_after_buildup), std::abs(m.max_inst_decel_diff)) << name;
+    }
+  }
+  // friction-0.5: until 4 s decel brakes as nominal does, 0.4 too hard.
+  const auto d = run(bpl::find_scenario("friction-0.5", kScenarios), bc::Mode::decel);
+  EXPECT_LT(std::abs(d.max_inst_decel_diff), 0.12);
+  EXPECT_GT(d.max_inst_decel_diff_after_buildup, 0.3);
+  // ATO's steps: against the jerk-limited target the error is smaller than against the raw step.
+  const auto ato = run(bpl::find_scenario("ato-1", kScenarios), bc::Mode::decel);
+  EXPECT_LT(std::abs(ato.max_inst_decel_diff_jerk_limited), std::abs(ato.max_inst_decel_diff_after_buildup));
+}
+
+TEST(Campaign, EachRunIsItsScenarioRunAloneWhateverTheThreads) {
+  const auto c = bpl::parse_campaign(R"(name = "small"
+scenarios = ["friction-0.5"]
+seeds = [2, 5]
+[grid]
+"train.load" = ["AW1", "AW3"]
+"actual.friction_factor" = [0.9, [1.0, 1.1, 1.0, 0.8]]
+)",
+                                     BRAKE_SOURCE_DIR "/plant/campaigns/small.toml", kScenarios, {});
+  ASSERT_EQ(c.runs(), 16u);
+  const auto results = bpl::run_campaign(c, {}, 3);
+  for (std::size_t i = 0; i < c.runs(); ++i) {
+    const auto r = c.run(i);
+    const std::string load = c.grid_value(r, 0) == 0 ? "AW1" : "AW3";
+    const std::string factor = c.grid_value(r, 1) == 0 ? "0.9" : "[1.0, 1.1, 1.0, 0.8]";
+    // The same train written by hand.
+    const auto by_hand = bpl::parse_scenario(
+        "name = \"friction-0.5\"\n[train]\nload = \"" + load + "\"\ninitial_speed_kmh = 140\n[friction]\nconstant = 0.5\n"
+        "[command]\nmode = \"service\"\nlevel = 100\n[sensors]\nseed = " + std::to_string(r.seed) +
+            "\n[actual]\nfriction_factor = " + factor + "\n",
+        kScenarios + "/friction-0.5.toml");
+    EXPECT_EQ(bpl::metrics_json("x", "m", results[i]), bpl::metrics_json("x", "m", run(by_hand, r.mode))) << i;
+  }
+}
