@@ -94,6 +94,20 @@ int main(int argc, char** argv) {
     };
     matrix("BM_PaperMatrixOneThread", "");
     matrix("BM_PaperMatrixAllCores", "_all_cores");
+    // What a campaign adds per run: the matrix's runs through the campaign
+    // machinery against run_matrix, one thread each, in the same run.
+    auto runs_per_s = [&](const std::string& name) { return fastest.at(name)["runs_per_s"].get<double>(); };
+    if (fastest.count("BM_PaperMatrixAsCampaignOneThread/iterations:3/real_time")) {
+      r["matrix_runs_per_s_per_core"] = runs_per_s("BM_PaperMatrixOneThread/iterations:3/real_time");
+      r["campaign_runs_per_s_per_core"] = runs_per_s("BM_PaperMatrixAsCampaignOneThread/iterations:3/real_time");
+      r["campaign_over_matrix_runs_per_s"] = r["campaign_runs_per_s_per_core"].get<double>() /
+                                             r["matrix_runs_per_s_per_core"].get<double>();
+    }
+    if (fastest.count("BM_TenThousandRunCampaign/iterations:1/real_time")) {
+      const auto& b = fastest.at("BM_TenThousandRunCampaign/iterations:1/real_time");
+      r["campaign_10000_runs_wall_s"] = ns("BM_TenThousandRunCampaign/iterations:1/real_time") * 1e-9;
+      r["campaign_10000_runs_threads"] = b["threads"].get<double>();
+    }
 
     auto latency = [&](const std::string& file, const std::string& prefix) {
       const auto l = read_json(file);
@@ -157,6 +171,10 @@ int main(int argc, char** argv) {
     row("brake-sim, simulated s per wall s, one thread", "sim_realtime_factor", "", "≥ 10,000");
     row("brake-sim --all, simulated s per wall s, every core", "sim_realtime_factor_all_cores", "", "≥ 10,000");
     row("brake-sim --all, whole paper matrix, every core", "matrix_wall_s_all_cores", "s", "< 2 s");
+    row("the matrix's runs as a campaign, runs per second, one thread", "campaign_runs_per_s_per_core", "", "");
+    row("the same through run_matrix, runs per second, one thread", "matrix_runs_per_s_per_core", "", "");
+    row("campaign / run_matrix, runs per second", "campaign_over_matrix_runs_per_s", "", "≥ 0.95");
+    row("a 10,000-run campaign of 140 km/h stops (fleet), every core", "campaign_10000_runs_wall_s", "s", "< 60 s");
     row("daemon peak RSS after start-up", "daemon_hwm_kib", "MiB", "≤ 16 MiB", 1.0 / 1024);
     row("daemon heap allocations per cycle", "daemon_allocations_per_cycle", "", "0");
     std::printf("\nmachine: %s\n", machine.c_str());

@@ -7,9 +7,11 @@
 #include <vector>
 
 #include "brake/gateway/gateway.hpp"
+#include "brake/plant/campaign.hpp"
 #include "brake/plant/lockstep.hpp"
 #include "brake/plant/train_bus.hpp"
 #include "brake/proto/codec.hpp"
+#include "campaign_report.hpp"
 #include "paper_figures.hpp"
 #include "matrix.hpp"
 #include "report.hpp"
@@ -124,13 +126,44 @@ void paper_matrix(benchmark::State& state, unsigned threads) {
   for (const auto name : bpl::kPaperMatrix)
     scenarios.push_back(bpl::find_scenario(std::string(name), bpl::default_scenario_dir()));
   const brake::config::GatewayConfig config;
-  double simulated_s = 0;
+  double simulated_s = 0, runs = 0;
   for (auto _ : state) {
     for (const auto& row : bpl::run_matrix(scenarios, config, false, threads))
       simulated_s += row.decel.metrics.stop_time_s + row.nominal.metrics.stop_time_s;
+    runs += 2.0 * static_cast<double>(scenarios.size());
   }
   state.counters["simulated_s_per_s"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
+  state.counters["runs_per_s"] = benchmark::Counter(runs, benchmark::Counter::kIsRate);
   state.counters["threads"] = threads;
+}
+
+// A campaign of `text` on `threads` threads: its expansion (a scenario
+// document per run, parsed), run_lockstep and the summary.
+void campaign(benchmark::State& state, const std::string& text, unsigned threads) {
+  const auto c = bpl::parse_campaign(text, bpl::default_campaign_dir() + "/bench.toml", bpl::default_scenario_dir(), {});
+  double runs = 0;
+  for (auto _ : state) {
+    const auto results = bpl::run_campaign(c, {}, threads);
+    benchmark::DoNotOptimize(bpl::summarise(c, results));
+    runs += static_cast<double>(results.size());
+  }
+  state.counters["runs_per_s"] = benchmark::Counter(runs, benchmark::Counter::kIsRate);
+  state.counters["runs"] = static_cast<double>(c.runs());
+  state.counters["threads"] = threads;
+}
+
+// The paper's matrix as a campaign, on one thread: the very runs of
+// BM_PaperMatrixOneThread, so that their runs per second side by side are
+// what a campaign adds per run.
+void BM_PaperMatrixAsCampaignOneThread(benchmark::State& state) {
+  std::string names;
+  for (const auto name : bpl::kPaperMatrix) names += (names.empty() ? "\"" : ", \"") + std::string(name) + "\"";
+  campaign(state, "name = \"matrix\"\nscenarios = [" + names + "]\nmodes = [\"decel\", \"nominal\"]\n", 1);
+}
+
+// 10,000 stops from 140 km/h on every core: 5,000 trains of the fleet, both modes.
+void BM_TenThousandRunCampaign(benchmark::State& state) {
+  campaign(state, "name = \"fleet-10000\"\nscenarios = [\"fleet-train.toml\"]\nseeds = 5000\n", bpl::matrix_threads());
 }
 
 // The speed of one run on one core.
@@ -148,4 +181,6 @@ BENCHMARK(BM_GatewayCycle)->DenseRange(1, 8);
 BENCHMARK(BM_PlantStep)->Arg(2)->Arg(8);
 BENCHMARK(BM_PaperMatrixOneThread)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
 BENCHMARK(BM_PaperMatrixAllCores)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
+BENCHMARK(BM_PaperMatrixAsCampaignOneThread)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
+BENCHMARK(BM_TenThousandRunCampaign)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 BENCHMARK_MAIN();

@@ -5,29 +5,39 @@
 
 namespace brake::plant {
 
-MetricsRecorder::MetricsRecorder(const control::TrainConfig& train, const Scenario& scenario) noexcept
-    : train_(&train),
-      scenario_(&scenario),
-      jerk_step_(scenario.demand == control::Demand::emergency ? 1e9 : train.jerk_limit_mps3 * TrainModel::kStep) {
-  ideal_.speed_mps = scenario.initial_speed_mps;
+namespace {
+
+// How far a train goes that decelerates exactly as the jerk-limited target
+// says, from its own speed: it depends on nothing the real train does, so it
+// is integrated once, in steps of 10 ms with the deceleration linear within
+// each (exact for a jerk-limited ramp to a constant target).
+double ideal_stop_distance_m(const control::TrainConfig& train, const Scenario& s) noexcept {
+  constexpr double dt = 0.01;
+  const double jerk_step = s.demand == control::Demand::emergency ? 1e9 : train.jerk_limit_mps3 * dt;
+  double v = s.initial_speed_mps, a = 0, x = 0;
+  for (double t = 0; v > 0 && t < s.time_limit_s; t += dt) {
+    const double next = std::clamp(demanded_decel_mps2(s, train, t + dt, v), a - jerk_step, a + jerk_step);
+    const double dv = 0.5 * (a + next) * dt;
+    if (dv >= v) return x + v * v / (2 * std::max(0.5 * (a + next), 1e-9));  // stops within this step
+    x += v * dt - (a / 2 + (next - a) / 6) * dt * dt;
+    v -= dv;
+    a = next;
+  }
+  return x;
 }
+
+}  // namespace
+
+MetricsRecorder::MetricsRecorder(const control::TrainConfig& train, const Scenario& scenario) noexcept
+    : jerk_step_(scenario.demand == control::Demand::emergency ? 1e9 : train.jerk_limit_mps3 * TrainModel::kStep),
+      ideal_stop_distance_m_(ideal_stop_distance_m(train, scenario)) {}
 
 double MetricsRecorder::jerk_limited(double previous, double target) const noexcept {
   return std::clamp(target, previous - jerk_step_, previous + jerk_step_);
 }
 
-// One plant step of the ideal train, integrated as the model integrates the real one.
-void MetricsRecorder::advance(IdealTrain& ideal, double t) const noexcept {
-  if (ideal.speed_mps <= 0) return;
-  ideal.decel_mps2 = jerk_limited(ideal.decel_mps2, demanded_decel_mps2(*scenario_, *train_, t, ideal.speed_mps));
-  const double next = std::max(0.0, ideal.speed_mps - ideal.decel_mps2 * TrainModel::kStep);
-  ideal.distance_m += 0.5 * (ideal.speed_mps + next) * TrainModel::kStep;
-  ideal.speed_mps = next;
-}
-
 void MetricsRecorder::sample(const TrainModel& train) noexcept {
   const double t = train.time_s();
-  advance(ideal_, t);
   if (train.stopped()) return;
   const double target = train.target_decel_mps2();
   jerk_limited_target_ = jerk_limited(jerk_limited_target_, target);
@@ -59,12 +69,8 @@ Metrics MetricsRecorder::result(const TrainModel& train) const noexcept {
   m.slide_time_s = slide_s_;
   m.wsp_dumps = train.wsp_dumps();
   m.stopped = train.stopped();
-  // The ideal train brakes on where the real one stopped first.
-  IdealTrain ideal = ideal_;
-  for (double t = train.time_s(); ideal.speed_mps > 0 && t < scenario_->time_limit_s;)
-    advance(ideal, t += TrainModel::kStep);
-  m.stop_distance_error_m = m.stop_distance_m - ideal.distance_m;
-  m.stop_distance_error_pct = ideal.distance_m > 0 ? 100 * m.stop_distance_error_m / ideal.distance_m : 0.0;
+  m.stop_distance_error_m = m.stop_distance_m - ideal_stop_distance_m_;
+  m.stop_distance_error_pct = ideal_stop_distance_m_ > 0 ? 100 * m.stop_distance_error_m / ideal_stop_distance_m_ : 0.0;
   return m;
 }
 

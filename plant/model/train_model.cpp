@@ -49,17 +49,21 @@ TrainModel::TrainModel(const control::TrainConfig& train, const Scenario& scenar
     axle_rotating_mass_kg_[c] = car.mass_kg * car.rotating_mass_factor / kAxlesPerCar;
   }
   decel_per_force_ = 1 / mass_equivalent_kg_;
-  for (std::size_t b = 0; b < train_.bogie_count(); ++b) cylinders_[b] = BrakeCylinder(true_.bogies[b].cylinder, kStep);
+  for (std::size_t b = 0; b < train_.bogie_count(); ++b) {
+    cylinders_[b] = BrakeCylinder(true_.bogies[b].cylinder, kStep);
+    preset_friction_[b] = friction(b);
+  }
   for (std::size_t a = 0; a < train_.bogie_count() * kAxlesPerBogie; ++a) {
     axles_[a].speed_mps = speed_;
     const auto& axle = true_.axles[a];
+    // A worn wheel turns faster than the train, and the bogie unit converts with the nominal diameter.
+    reading_per_speed_[a] = 1 / axle.wheel_diameter_factor;
     if (axle.tacho_pulses_per_rev <= 0) continue;
     pulse_sensors_ = true;
     tachos_[a] = PulseSpeedSensor(axle.tacho_pulses_per_rev, kNominalWheelDiameterM,
                                   kNominalWheelDiameterM * axle.wheel_diameter_factor, axle.tacho_timeout_s, speed_,
                                   true_.tacho_seed * 64 + a);
   }
-  next_fault_s_ = 0;
   start_faults();
   target_decel_ = demanded_decel_mps2(scenario_, train_, time_, speed_);
   update_sensors();
@@ -70,14 +74,17 @@ double TrainModel::friction(std::size_t bogie) const noexcept {
   const double f = scenario_.friction_preset
                        ? (train_.cars[car].motor ? train_.brake.preset_friction_motor
                                                  : train_.brake.preset_friction_trailer)
-                       : std::max(0.05, scenario_.friction_at_zero + scenario_.friction_per_kmh * speed_ * 3.6);
+                       : friction_law();
   return f * true_.bogies[bogie].friction_factor;
+}
+
+double TrainModel::friction_law() const noexcept {
+  return std::max(0.05, scenario_.friction_at_zero + scenario_.friction_per_kmh * speed_ * 3.6);
 }
 
 // Faults whose onset has come: a bogie cut out, a leak, an ED trip. Looked at
 // only when the earliest pending one is due, so a train without faults pays nothing.
 void TrainModel::start_faults() noexcept {
-  if (time_ < next_fault_s_) return;
   next_fault_s_ = kNeverS;
   auto due = [&](double at_s) {
     if (at_s <= time_) return true;
@@ -134,6 +141,7 @@ void TrainModel::step(const Targets& targets) noexcept {
   for (std::size_t a = 0; a < train_.bogie_count() * kAxlesPerBogie; ++a) fastest = std::max(fastest, axles_[a].speed_mps);
 
   double braking_force = 0;
+  const double law = scenario_.friction_preset ? 0.0 : friction_law();
   for (std::size_t b = 0; b < train_.bogie_count(); ++b) {
     const std::size_t car = b / kBogiesPerCar;
     bool dump = false;
@@ -142,7 +150,9 @@ void TrainModel::step(const Targets& targets) noexcept {
     // The bogie unit's loop sees the pilot pressure through its own transducer.
     cylinders_[b].step(target, transducer_pa(b, cylinders_[b].pilot_pa()), dump);
 
-    const double ep = control::bogie_force_n(true_.bogies[b].equipment, friction(b), cylinders_[b].pressure_pa());
+    // The pads of a car's type, or the scenario's law: once per step, not per bogie.
+    const double f = scenario_.friction_preset ? preset_friction_[b] : law * true_.bogies[b].friction_factor;
+    const double ep = control::bogie_force_n(true_.bogies[b].equipment, f, cylinders_[b].pressure_pa());
     const double ed = train_.cars[car].motor ? ed_achieved_n_[car] / kBogiesPerCar : 0.0;
     const double demand = (ep + ed) / kAxlesPerBogie;
     const double peak = scenario_.adhesion * axle_normal_force_n_[car];
@@ -183,7 +193,7 @@ void TrainModel::step(const Targets& targets) noexcept {
     if (speed_ == 0) decel_ = 0;
   }
   time_ += dt;
-  start_faults();
+  if (time_ >= next_fault_s_) start_faults();
   target_decel_ = demanded_decel_mps2(scenario_, train_, time_, speed_);
   // A stopped train does not roll: the axles stop with it.
   if (speed_ == 0)
@@ -195,7 +205,10 @@ void TrainModel::step(const Targets& targets) noexcept {
     steps_since_sample_ = 0;
     update_sensors();
   }
-  for (std::size_t b = 0; b < train_.bogie_count(); ++b) bogie_readings_[b].backup_active = backup;
+  if (backup != on_backup_) {
+    on_backup_ = backup;
+    for (std::size_t b = 0; b < train_.bogie_count(); ++b) bogie_readings_[b].backup_active = backup;
+  }
 }
 
 void TrainModel::update_sensors() noexcept {
@@ -208,8 +221,7 @@ void TrainModel::update_sensors() noexcept {
       if (true_.axles[a].tacho_pulses_per_rev > 0) {
         r.axle_speed_mps[k] = tachos_[a].read(time_);
       } else {
-        // A worn wheel turns faster than the train, and the bogie unit converts with the nominal diameter.
-        const double v = axle.speed_mps / true_.axles[a].wheel_diameter_factor;
+        const double v = axle.speed_mps * reading_per_speed_[a];
         r.axle_speed_mps[k] = std::max(0.0, v + (axle.speed_mps > 0 ? kSpeedNoiseMps * noise_() : 0.0));
       }
       r.sliding[k] = axle.wsp_dumping;

@@ -33,13 +33,17 @@ class CanBusTiming {
     proto::Frame frame;
     To to;
     double ready_s;
+    std::uint64_t sequence;  // the order sent, for ties
   };
+  static constexpr double kNever = 1e300;
   // Starts the next frame if the bus is idle by `until_s`; false when nothing can start by then.
   bool start_next(double until_s) noexcept;
+  Waiting& at(std::size_t i) noexcept { return waiting_[(head_ + i) % kCapacity]; }
 
   double bitrate_bps_;
-  std::array<Waiting, kCapacity> waiting_{};
-  std::size_t count_ = 0;
+  std::array<Waiting, kCapacity> waiting_{};  // a ring: in order for the ideal bus, any order at a bitrate
+  std::size_t head_ = 0, count_ = 0;
+  std::uint64_t sequence_ = 0;
   bool busy_ = false;
   Waiting on_wire_{};
   double idle_from_s_ = 0;   // when the frame on the wire ends, or ended

@@ -51,22 +51,15 @@ class MetricsRecorder {
       if (std::abs(diff) > abs) abs = std::abs(diff), signed_value = diff;
     }
   };
-  // A train that decelerates exactly as the jerk-limited target says, from its own speed.
-  struct IdealTrain {
-    double speed_mps = 0, distance_m = 0, decel_mps2 = 0;
-  };
   double jerk_limited(double previous, double target) const noexcept;
-  void advance(IdealTrain& ideal, double t) const noexcept;
 
-  const control::TrainConfig* train_;
-  const Scenario* scenario_;
   double jerk_step_;  // the jerk limit over one step; unlimited in emergency
   double diff_sum_ = 0, diff_jerk_limited_sum_ = 0;
   long samples_ = 0;
   Extreme from_8s_, after_buildup_, jerk_limited_after_buildup_;
   bool built_up_ = false;
   double jerk_limited_target_ = 0;  // of the real train's speed
-  IdealTrain ideal_;
+  double ideal_stop_distance_m_;
   double slide_s_ = 0;
 };
 

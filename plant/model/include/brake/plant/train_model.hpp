@@ -85,6 +85,7 @@ class TrainModel {
   };
   double backup_pressure_pa(std::size_t bogie) const noexcept;
   double transducer_pa(std::size_t bogie, double pressure_pa) noexcept;
+  double friction_law() const noexcept;
   void start_faults() noexcept;
   void update_sensors() noexcept;
 
@@ -99,12 +100,14 @@ class TrainModel {
   double decel_per_force_ = 0;  // 1 / mass_equivalent_kg_: a multiply on every step's critical path
   double mass_static_kg_ = 0;
   std::array<BrakeCylinder, kMaxBogies> cylinders_;
+  std::array<double, kMaxBogies> preset_friction_{};  // friction(b) when the pads are the preset's: constant
   std::array<Axle, kMaxBogies * kAxlesPerBogie> axles_{};
   std::array<PulseSpeedSensor, kMaxBogies * kAxlesPerBogie> tachos_{};
+  std::array<double, kMaxBogies * kAxlesPerBogie> reading_per_speed_{};  // 1 / wheel diameter factor
   bool pulse_sensors_ = false;  // any axle with a phonic wheel: their per-step bookkeeping
   std::array<double, kMaxCars> ed_achieved_n_{};
   std::array<bool, kMaxCars> ed_tripped_{};
-  double next_fault_s_ = kNeverS;  // the earliest fault onset not yet started
+  double next_fault_s_ = 0;  // the earliest fault onset not yet started
   std::array<BogieReadings, kMaxBogies> bogie_readings_{};
   std::array<EdReadings, kMaxCars> ed_readings_{};
   GaussianNoise noise_;
@@ -113,6 +116,7 @@ class TrainModel {
   double time_ = 0, speed_ = 0, position_ = 0, decel_ = 0;
   double target_decel_ = 0;  // demanded_decel_mps2() at time_ and speed_, once per step
   bool any_sliding_ = false;
+  bool on_backup_ = false;  // what bogie_readings_ say of backup
   std::uint32_t wsp_dumps_ = 0;
 };
 
