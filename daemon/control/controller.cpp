@@ -18,7 +18,8 @@ Controller::Controller(const Config& config)
       dt_(config.control.period_s),
       estimator_(config.control.lambda_per_s),
       reference_(config.control.reference_decel_limit_mps2, config.control.reference_accel_limit_mps2,
-                 config.control.measured_decel_tau_s) {
+                 config.control.measured_decel_tau_s),
+      wheels_(config.control.period_s) {
   const auto errors = validate(config);
   if (!errors.empty()) throw std::invalid_argument("invalid configuration: " + errors.front());
   // Where a computed pressure is not finite, the bogie gets its AW3 full-service pressure.
@@ -248,19 +249,39 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
            .valid = true};
   }
 
-  std::array<AxleReading, kMaxBogies * kAxlesPerBogie> axles{};
-  std::size_t n_axles = 0;
-  bool sliding = false;
+  const Masses m = masses(in, s.faults);
+  bool pressures_ok = true, ed_ok = true;
+  const double nominal = nominal_force(in, pressures_ok, ed_ok);
+  s.faults.pressure_stale = !pressures_ok;
+  s.faults.ed_stale = !ed_ok;
+
+  const bool emergency = cmd.demand == Demand::emergency;
+  const bool braking = cmd.demand != Demand::release && !cmd.emergency_traction;
+
+  // Every axle's reading, corrected for its wheel's diameter; then the ones there are.
+  std::array<AxleReading, kMaxBogies * kAxlesPerBogie> train_axles{}, axles{};
+  std::array<bool, kMaxBogies * kAxlesPerBogie> present{};
   for (std::size_t b = 0; b < t.bogie_count(); ++b) {
     const auto& bogie = in.bogies[b];
-    if (!bogie.speed_valid) {
-      s.faults.speed_stale = true;
-      continue;
-    }
+    if (!bogie.speed_valid) s.faults.speed_stale = true;
     for (std::size_t a = 0; a < kAxlesPerBogie; ++a) {
-      axles[n_axles++] = {bogie.axle_speed_mps[a], bogie.sliding[a]};
-      sliding = sliding || bogie.sliding[a];
+      train_axles[b * kAxlesPerBogie + a] = {bogie.axle_speed_mps[a], bogie.sliding[a]};
+      present[b * kAxlesPerBogie + a] = bogie.speed_valid;
     }
+  }
+  const std::size_t train_axle_count = t.bogie_count() * kAxlesPerBogie;
+  // Wheels can be compared only where none can slip: a brake applied but its
+  // force still below what the poorest rail carries (before the cylinders fill).
+  const bool rolling = braking && !emergency && pressures_ok && ed_ok &&
+                       nominal < WheelCalibration::kRollingBelowDecelMps2 * m.equivalent_total_kg;
+  wheels_.correct(std::span(train_axles.data(), train_axle_count), std::span(present.data(), train_axle_count),
+                  rolling);
+  std::size_t n_axles = 0;
+  bool sliding = false;
+  for (std::size_t a = 0; a < train_axle_count; ++a) {
+    if (!present[a]) continue;
+    axles[n_axles++] = train_axles[a];
+    sliding = sliding || train_axles[a].sliding;
   }
   const bool speed_ok = reference_.update(std::span(axles.data(), n_axles), dt_) && !s.faults.speed_stale;
   const double speed = reference_.speed_mps();
@@ -273,14 +294,6 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   since_slide_s_ = sliding ? 0.0 : since_slide_s_ + dt_;
   sliding = since_slide_s_ < k.slide_hold_s;
 
-  const Masses m = masses(in, s.faults);
-  bool pressures_ok = true, ed_ok = true;
-  const double nominal = nominal_force(in, pressures_ok, ed_ok);
-  s.faults.pressure_stale = !pressures_ok;
-  s.faults.ed_stale = !ed_ok;
-
-  const bool emergency = cmd.demand == Demand::emergency;
-  const bool braking = cmd.demand != Demand::release && !cmd.emergency_traction;
   out_.emergency = emergency;
 
   const double commanded = commanded_decel(cmd, speed);

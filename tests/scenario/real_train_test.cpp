@@ -118,3 +118,17 @@ seeds = [2, 5]
     EXPECT_EQ(bpl::metrics_json("x", "m", results[i]), bpl::metrics_json("x", "m", run(by_hand, r.mode))) << i;
   }
 }
+
+// A wheel worn 3 % reads 3 % fast; uncalibrated it became the reference and
+// the others read as sliding at speed, so decel mode held beta_hat and
+// braked 0.47 too hard (measured before the gateway calibrated wheels). Worn
+// wheels, with phonic-wheel sensors or without, change decel's figures little.
+TEST(TrueTrain, WornWheelsKeepDecelInThePapersEnvelope) {
+  const auto base = run(bpl::find_scenario("friction-0.5", kScenarios), bc::Mode::decel);
+  for (const char* actual : {"wheel_diameter_factor = { 1 = 0.97 }\n",
+                             "wheel_diameter_factor = [0.97, 1, 0.99, 1, 1, 0.98, 1, 0.975]\ntacho_pulses_per_rev = 90\n"}) {
+    const auto d = run(with("friction-0.5", std::string("[actual]\n") + actual), bc::Mode::decel);
+    EXPECT_LE(std::abs(d.max_inst_decel_diff), 0.12) << actual;
+    EXPECT_NEAR(d.avg_decel_diff, base.avg_decel_diff, 0.03) << actual;
+  }
+}

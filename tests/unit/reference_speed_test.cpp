@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
 #include "brake/control/reference_speed.hpp"
+#include "brake/control/wheel_calibration.hpp"
+
+#include <array>
 
 using brake::control::AxleReading;
 using brake::control::ReferenceSpeed;
@@ -52,4 +55,75 @@ TEST(ReferenceSpeed, NoReadingHoldsTheReference) {
   ref.update(start, 0.01);
   EXPECT_FALSE(ref.update({}, 0.01));
   EXPECT_EQ(ref.speed_mps(), 12.0);
+}
+
+// ---- wheel diameters -------------------------------------------------------------
+
+using brake::control::WheelCalibration;
+
+namespace {
+
+// Eight axles at `v`, the first worn 3 % (it reads 1/0.97 fast), corrected.
+std::array<AxleReading, 8> corrected(WheelCalibration& wheels, double v, bool rolling, double slip_of_last = 0) {
+  std::array<AxleReading, 8> axles{};
+  for (auto& a : axles) a = {v, false};
+  axles[0].speed_mps = v / 0.97;
+  axles[7].speed_mps = v * (1 - slip_of_last);
+  const std::array<bool, 8> present{true, true, true, true, true, true, true, true};
+  wheels.correct(axles, present, rolling);
+  return axles;
+}
+
+}  // namespace
+
+TEST(WheelCalibration, AWornWheelIsFoundWhileTheWheelsRollAndReadsAsTheOthersAfter) {
+  WheelCalibration wheels(0.01);
+  const auto first = corrected(wheels, 38.9, true);
+  EXPECT_NEAR(first[0].speed_mps, 38.9, 1e-9);  // the first rolling period already calibrates
+  EXPECT_NEAR(wheels.ratio(0), 1 / 0.97, 1e-9);
+  EXPECT_NEAR(wheels.ratio(3), 1.0, 1e-12);
+  // Braking on: the learnt ratio stays and corrects every reading, at any speed.
+  for (double v = 38.0; v > 1; v -= 0.1) {
+    const auto axles = corrected(wheels, v, false);
+    EXPECT_NEAR(axles[0].speed_mps, v, 1e-9);
+  }
+}
+
+TEST(WheelCalibration, ASlippingOrSlidingAxleIsNotLearntAsAWornWheel) {
+  WheelCalibration wheels(0.01);
+  corrected(wheels, 30, true);
+  // Axle 8 slips 3 % (under the slide thresholds) while braking: not rolling, nothing learnt.
+  for (int k = 0; k < 500; ++k) corrected(wheels, 30, false, 0.03);
+  EXPECT_NEAR(wheels.ratio(7), 1.0, 1e-12);
+  // Rolling by the caller's word but one axle flagged, or 8 % off: not learnt either.
+  std::array<AxleReading, 8> axles{};
+  for (auto& a : axles) a = {30, false};
+  axles[7] = {25, true};
+  const std::array<bool, 8> all{true, true, true, true, true, true, true, true};
+  wheels.correct(axles, all, true);
+  for (auto& a : axles) a = {30, false};
+  axles[7].speed_mps = 30 * 0.92;
+  wheels.correct(axles, all, true);
+  // A bogie without a reading this period: the others are corrected, nothing learnt.
+  for (auto& a : axles) a = {30, false};
+  axles[7].speed_mps = 30 * 0.98;
+  std::array<bool, 8> partial = all;
+  partial[2] = false;
+  wheels.correct(axles, partial, true);
+  EXPECT_NEAR(wheels.ratio(7), 1.0, 1e-12);
+  // Below 5 m/s pulse timing is coarse: nothing learnt.
+  for (auto& a : axles) a = {4, false};
+  axles[7].speed_mps = 4 * 0.98;
+  wheels.correct(axles, all, true);
+  EXPECT_NEAR(wheels.ratio(7), 1.0, 1e-12);
+}
+
+TEST(WheelCalibration, AveragesOverItsWindowSoThatNoiseDoesNotMoveIt) {
+  WheelCalibration wheels(0.01);
+  for (int k = 0; k < 10000; ++k) {
+    std::array<AxleReading, 4> axles{{{30.0, false}, {30.0, false}, {30.0, false}, {30.0 + (k % 2 ? 0.03 : -0.03), false}}};
+    const std::array<bool, 4> all{true, true, true, true};
+    wheels.correct(axles, all, true);
+  }
+  EXPECT_NEAR(wheels.ratio(3), 1.0, 2e-4);  // +-0.1 % noise averaged out
 }

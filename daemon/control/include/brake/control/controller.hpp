@@ -8,6 +8,7 @@
 #include "brake/control/beta_estimator.hpp"
 #include "brake/control/reference_speed.hpp"
 #include "brake/control/train_config.hpp"
+#include "brake/control/wheel_calibration.hpp"
 
 namespace brake::control {
 
@@ -102,6 +103,7 @@ class Controller {
   double dt_;
   BetaEstimator estimator_;
   ReferenceSpeed reference_;
+  WheelCalibration wheels_;
   bool estimating_ = false;
   double braking_time_s_ = 0;
   double gap_s_ = 0;         // how long the feedback has been unusable while braking
