@@ -37,6 +37,16 @@ constexpr NumberKey<control::BrakeEquipment> kBrakeNumbers[] = {
     {"brake.efficiency", &control::BrakeEquipment::efficiency},
     {"brake.preset_friction_motor", &control::BrakeEquipment::preset_friction_motor},
     {"brake.preset_friction_trailer", &control::BrakeEquipment::preset_friction_trailer}};
+constexpr NumberKey<control::SupervisionConfig> kSupervisionNumbers[] = {
+    {"supervision.decel_margin_mps2", &control::SupervisionConfig::decel_margin_mps2},
+    {"supervision.decel_time_s", &control::SupervisionConfig::decel_time_s},
+    {"supervision.decel_from_s", &control::SupervisionConfig::decel_from_s},
+    {"supervision.bogie_time_s", &control::SupervisionConfig::bogie_time_s},
+    {"supervision.cylinder_dead_time_s", &control::SupervisionConfig::cylinder_dead_time_s},
+    {"supervision.cylinder_tau_s", &control::SupervisionConfig::cylinder_tau_s},
+    {"supervision.load_margin", &control::SupervisionConfig::load_margin},
+    {"supervision.load_time_s", &control::SupervisionConfig::load_time_s},
+    {"supervision.load_limit_margin", &control::SupervisionConfig::load_limit_margin}};
 constexpr NumberKey<control::TrainConfig> kTrainNumbers[] = {
     {"curves.fast_decel_mps2", &control::TrainConfig::fast_decel_mps2},
     {"curves.emergency_decel_mps2", &control::TrainConfig::emergency_decel_mps2},
@@ -56,10 +66,12 @@ const std::vector<std::string>& known_keys() {
         "brake.cylinders_per_bogie",
         "load.air_spring_aw0_kpa", "load.air_spring_aw3_kpa",
         "curves.full_service", "curves.ed_capability",
-        "limits.max_cylinder_pressure_kpa", "limits.pressure_rate_limit_kpa_per_s"};
+        "limits.max_cylinder_pressure_kpa", "limits.pressure_rate_limit_kpa_per_s",
+        "supervision.min_speed_kmh", "supervision.bogie_band_kpa"};
     for (const auto& n : kControlNumbers) k.emplace_back(n.key);
     for (const auto& n : kBrakeNumbers) k.emplace_back(n.key);
     for (const auto& n : kTrainNumbers) k.emplace_back(n.key);
+    for (const auto& n : kSupervisionNumbers) k.emplace_back(n.key);
     return k;
   }();
   return keys;
@@ -138,6 +150,11 @@ GatewayConfig parse_gateway_config(std::string_view toml_text, const std::string
   t.max_cylinder_pressure_pa = num("limits.max_cylinder_pressure_kpa", t.max_cylinder_pressure_pa * 1e-3) * 1e3;
   t.pressure_rate_limit_pa_per_s =
       num("limits.pressure_rate_limit_kpa_per_s", t.pressure_rate_limit_pa_per_s * 1e-3) * 1e3;
+
+  auto& v = g.control.supervision;
+  for (const auto& n : kSupervisionNumbers) v.*n.member = num(n.key, v.*n.member);
+  v.min_speed_mps = num("supervision.min_speed_kmh", v.min_speed_mps * 3.6) * kKmh;
+  v.bogie_band_pa = num("supervision.bogie_band_kpa", v.bogie_band_pa * 1e-3) * 1e3;
 
   const auto errors = control::validate(g.control);
   if (!errors.empty()) {

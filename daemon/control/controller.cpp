@@ -19,7 +19,10 @@ Controller::Controller(const Config& config)
       estimator_(config.control.lambda_per_s),
       reference_(config.control.reference_decel_limit_mps2, config.control.reference_accel_limit_mps2,
                  config.control.measured_decel_tau_s),
-      wheels_(config.control.period_s) {
+      wheels_(config.control.period_s),
+      decel_supervision_(config.supervision, config.control.period_s),
+      bogie_supervision_(config.supervision, config.control.period_s),
+      load_plausibility_(config.supervision, config.control.period_s) {
   const auto errors = validate(config);
   if (!errors.empty()) throw std::invalid_argument("invalid configuration: " + errors.front());
   // Where a computed pressure is not finite, the bogie gets its AW3 full-service pressure.
@@ -30,6 +33,7 @@ Controller::Controller(const Config& config)
     const auto& car = t.cars[b / kBogiesPerCar];
     const double force = 0.5 * (car.tare_mass_kg + car.aw3_payload_kg) * (1 + car.rotating_mass_factor) * max_decel;
     fallback_pressure_pa_[b] = std::min(t.max_cylinder_pressure_pa, bogie_pressure_pa(t.brake, bogie_friction(b), force));
+    pmax_force_n_[b] = bogie_force_n(t.brake, bogie_friction(b), t.max_cylinder_pressure_pa);
   }
 }
 
@@ -53,6 +57,7 @@ Controller::Masses Controller::masses(const Inputs& in, Faults& faults) const no
       faults.load_stale = true;
     }
     m.static_kg[b] = 0.5 * (car.tare_mass_kg + load * car.aw3_payload_kg);
+    m.aw3_kg[b] = 0.5 * (car.tare_mass_kg + car.aw3_payload_kg);
     m.static_total_kg += m.static_kg[b];
     m.equivalent_total_kg += m.static_kg[b] * (1 + car.rotating_mass_factor);
   }
@@ -107,15 +112,15 @@ double Controller::disturbance_correction(bool braking, bool usable, bool slidin
     beta_hat_ = beta_final_ = applied_beta_ = 0;
     return 0;
   }
-  // Unusable feedback: nominal for this period. A short gap (a late frame) is
-  // ridden through: the estimate is kept and the estimator later integrates
-  // across the gap; only a long loss restarts it, delay included.
+  // Unusable feedback. A short gap (a late frame) is ridden through: the
+  // correction applied before it holds, so that a late frame moves no
+  // target, and the estimator later integrates across the gap. Only a loss
+  // longer than ride_through_s drops to nominal and restarts it, delay included.
   if (!usable) {
     gap_s_ += dt_;
-    if (gap_s_ > k.ride_through_s) {
-      estimating_ = false;
-      beta_hat_ = beta_final_ = applied_beta_ = 0;
-    }
+    if (gap_s_ <= k.ride_through_s) return applied_beta_;
+    estimating_ = false;
+    beta_hat_ = beta_final_ = applied_beta_ = 0;
     return 0;
   }
   if (!estimating_) {
@@ -165,7 +170,34 @@ double Controller::pi_correction(bool braking, bool sliding, double target, doub
   return std::clamp(k.pi_kp * error + pi_integral_, -k.pi_limit_mps2, k.pi_limit_mps2);
 }
 
-void Controller::blend(const Inputs& in, double target_force, const Masses& m, double speed, bool speed_ok) noexcept {
+// The watchers of supervision.hpp, fed with this period's inputs and last period's targets.
+void Controller::supervise(const Inputs& in, bool braking, bool watched, double load_ratio) noexcept {
+  const auto& t = config_.train;
+  auto& faults = out_.status.faults;
+  decel_supervision_.update(braking, watched, target_decel_, reference_.decel_mps2());
+  std::array<double, kMaxBogies> measured{};
+  std::bitset<kMaxBogies> have, wsp, backup;
+  for (std::size_t b = 0; b < t.bogie_count(); ++b) {
+    const auto& bogie = in.bogies[b];
+    measured[b] = bogie.cylinder_pressure_pa;
+    have[b] = bogie.pressure_valid && std::isfinite(bogie.cylinder_pressure_pa);
+    wsp[b] = bogie.sliding[0] || bogie.sliding[1] || since_slide_s_ < config_.control.slide_hold_s;
+    backup[b] = bogie.backup_active && bogie.speed_valid;
+  }
+  bogie_supervision_.update(braking, t.bogie_count(), out_.target_pressure_pa, measured, have, wsp, backup);
+  load_plausibility_.update(watched && config_.control.mode != Mode::nominal && braking_time_s_ >= config_.control.delay_s,
+                            !braking || reference_.speed_mps() < 0.1, load_ratio);
+  faults.decel_shortfall = decel_supervision_.shortfall();
+  faults.decel_excess = decel_supervision_.excess();
+  faults.load_implausible = load_plausibility_.implausible();
+  faults.bogie_fault = bogie_supervision_.failed().any();
+  out_.status.decel_error_mps2 = decel_supervision_.error_mps2();
+  out_.status.load_ratio = load_ratio;
+  out_.status.failed_bogies = static_cast<std::uint16_t>(bogie_supervision_.failed().to_ulong());
+}
+
+void Controller::blend(const Inputs& in, double target_force, const Masses& m, double defended_factor, double speed,
+                       bool speed_ok) noexcept {
   const auto& t = config_.train;
   auto& faults = out_.status.faults;
   const bool emergency = out_.emergency;
@@ -188,28 +220,57 @@ void Controller::blend(const Inputs& in, double target_force, const Masses& m, d
   const double ep_total = std::max(0.0, target_force - (emergency ? 0.0 : achieved_total));
 
   // EP over bogies in proportion to their load, each within what its adhesion
-  // carries beside its ED share; what a bogie cannot take goes to the others.
+  // carries beside its ED share and what it gives at p_max; what a bogie
+  // cannot take goes to the others. The adhesion limit is drawn for the mass
+  // the gateway can defend: the reading, or what the closed loop shows the
+  // train brakes as, up to AW3 plus a margin. A low load reading would
+  // otherwise cap the very force that makes up for it.
   const std::size_t bogies = t.bogie_count();
   std::array<double, kMaxBogies> force{}, limit{};
   std::array<bool, kMaxBogies> full{};
-  for (std::size_t b = 0; b < bogies; ++b)
-    limit[b] = std::max(0.0, t.design_adhesion * m.static_kg[b] * kGravity - 0.5 * out_.ed_request_n[b / kBogiesPerCar]);
-  double remaining = ep_total;
-  for (std::size_t round = 0; round < bogies && remaining > 1e-6; ++round) {
-    double open_mass = 0;
-    for (std::size_t b = 0; b < bogies; ++b) open_mass += full[b] ? 0.0 : m.static_kg[b];
-    if (open_mass <= 0) break;
-    const double share = remaining;
-    remaining = 0;
-    for (std::size_t b = 0; b < bogies; ++b) {
-      if (full[b]) continue;
-      force[b] += share * m.static_kg[b] / open_mass;
-      if (force[b] >= limit[b]) {
-        remaining += force[b] - limit[b];
-        force[b] = limit[b];
-        full[b] = true;
+  double defended_total = 0;
+  for (std::size_t b = 0; b < bogies; ++b) {
+    const double defended = std::max(m.static_kg[b], std::min(m.static_kg[b] * defended_factor,
+                                                              m.aw3_kg[b] * (1 + config_.supervision.load_limit_margin)));
+    defended_total += defended;
+    limit[b] = std::max(0.0, std::min(t.design_adhesion * defended * kGravity - 0.5 * out_.ed_request_n[b / kBogiesPerCar],
+                                      pmax_force_n_[b]));
+  }
+  out_.status.defended_mass_kg = defended_total;
+  auto distribute = [&](double amount) {
+    for (std::size_t round = 0; round < bogies && amount > 1e-6; ++round) {
+      double open_mass = 0;
+      for (std::size_t b = 0; b < bogies; ++b) open_mass += full[b] ? 0.0 : m.static_kg[b];
+      if (open_mass <= 0) break;
+      const double share = amount;
+      amount = 0;
+      for (std::size_t b = 0; b < bogies; ++b) {
+        if (full[b]) continue;
+        force[b] += share * m.static_kg[b] / open_mass;
+        if (force[b] >= limit[b]) {
+          amount += force[b] - limit[b];
+          force[b] = limit[b];
+          full[b] = true;
+        }
       }
     }
+    return amount;  // what no bogie could take
+  };
+  double remaining = distribute(ep_total);
+  // A failed bogie keeps its share (a wrong diagnosis must not release a
+  // working brake), and what it does not give by its measured pressure goes
+  // to the bogies that work.
+  const auto failed = bogie_supervision_.failed();
+  if (failed.any()) {
+    double missing = 0;
+    for (std::size_t b = 0; b < bogies; ++b) {
+      if (!failed[b]) continue;
+      full[b] = true;
+      const auto& bogie = in.bogies[b];
+      const double given = bogie.pressure_valid ? bogie_force_n(t.brake, bogie_friction(b), finite_or(bogie.cylinder_pressure_pa, 0.0)) : 0.0;
+      missing += std::max(0.0, force[b] - given);
+    }
+    remaining += distribute(missing);
   }
   if (remaining > 1e-6) faults.output_limited = true;
 
@@ -311,20 +372,30 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   double correction = 0;  // m/s^2 added to the target deceleration
   Mode mode = k.mode;
   s.degraded = false;
+  const bool lost = braking && !emergency && gap_s_ > k.ride_through_s;  // longer than a late frame
   if (k.mode == Mode::decel) {
-    if (!usable && braking && !emergency) s.degraded = true;
+    s.degraded = lost;
     correction = -beta;
   } else if (k.mode == Mode::pi) {
-    if (!speed_ok && braking && !emergency) s.degraded = true;
-    correction = speed_ok ? pi_correction(braking && !emergency, sliding, target_decel_, reference_.decel_mps2())
-                          : 0.0;
+    s.degraded = !speed_ok && lost;
+    // Through a late speed frame the PI correction holds, as beta does.
+    if (speed_ok) pi_held_ = pi_correction(braking && !emergency, sliding, target_decel_, reference_.decel_mps2());
+    else if (lost || !braking) pi_held_ = 0;
+    correction = pi_held_;
   }
   if (s.degraded) mode = Mode::nominal;
 
   // In emergency the correction is 0 and target_decel_ the emergency deceleration.
   const double decel = braking ? std::max(0.0, target_decel_ + correction) : 0.0;
   const double force = finite_or(m.equivalent_total_kg * decel, 0.0);
-  blend(in, force, m, speed, speed_ok);
+  // The mass the loop brakes as, over the reading's: above 1 the train needs
+  // more force per m/s^2 than its load reading says (heavier, or weaker pads).
+  const double load_ratio = braking && target_decel_ > 0.3 ? decel / target_decel_ : 1.0;
+  since_initiation_s_ = braking ? since_initiation_s_ + dt_ : 0.0;
+  const bool watched = braking && since_initiation_s_ >= config_.supervision.decel_from_s && speed_ok &&
+                       speed >= config_.supervision.min_speed_mps && !sliding;
+  supervise(in, braking, watched, load_ratio);
+  blend(in, force, m, load_ratio, speed, speed_ok);
 
   s.mode = mode;
   s.brake_active = braking;

@@ -96,6 +96,20 @@ std::vector<std::string> validate(const Config& config) {
   require(k.reference_decel_limit_mps2 > t.emergency_decel_mps2, "control.reference_decel_limit_mps2",
           "above the emergency deceleration");
   require(k.reference_accel_limit_mps2 > 0, "control.reference_accel_limit_mps2", "positive");
+  const auto& v = config.supervision;
+  require(v.decel_margin_mps2 > 0 && v.decel_margin_mps2 <= 1, "supervision.decel_margin_mps2", "in (0, 1] m/s^2");
+  require(v.decel_time_s > 0 && v.decel_time_s <= 30, "supervision.decel_time_s", "in (0, 30] s");
+  require(v.decel_from_s >= 0 && v.decel_from_s <= 60, "supervision.decel_from_s", "0 to 60 s");
+  require(v.min_speed_mps >= 0 && v.min_speed_mps <= 30, "supervision.min_speed_kmh", "0 to 108 km/h");
+  require(v.bogie_band_pa > 0 && v.bogie_band_pa <= t.max_cylinder_pressure_pa, "supervision.bogie_band_kpa",
+          "positive, at most the maximum pressure");
+  require(v.bogie_time_s > 0 && v.bogie_time_s <= 30, "supervision.bogie_time_s", "in (0, 30] s");
+  require(v.cylinder_dead_time_s >= 0 && v.cylinder_dead_time_s <= 1.2, "supervision.cylinder_dead_time_s",
+          "0 to 1.2 s");
+  require(v.cylinder_tau_s > 0 && v.cylinder_tau_s <= 5, "supervision.cylinder_tau_s", "in (0, 5] s");
+  require(v.load_margin > 0 && v.load_margin <= 2, "supervision.load_margin", "in (0, 2]");
+  require(v.load_time_s > 0 && v.load_time_s <= 60, "supervision.load_time_s", "in (0, 60] s");
+  require(v.load_limit_margin >= 0 && v.load_limit_margin <= 1, "supervision.load_limit_margin", "0 to 1");
   return errors;
 }
 

@@ -72,6 +72,13 @@ std::span<const proto::Frame> Gateway::step(double now_s) noexcept {
   v[h::tx_dropped] = wrapping(k.tx_dropped);
   v[h::restarts] = wrapping(k.restarts);
   frames_[n++] = bp::pack_next(bp::spec(bp::MessageKind::gateway_health), 0, health_counter_, v);
+
+  namespace u = bp::gateway_supervision;
+  std::array<double, u::count> sv{};
+  sv[u::failed_bogies] = out.status.failed_bogies;
+  sv[u::decel_error] = out.status.decel_error_mps2;
+  sv[u::load_ratio] = out.status.load_ratio;
+  frames_[n++] = bp::pack_next(bp::spec(bp::MessageKind::gateway_supervision), 0, supervision_counter_, sv);
   return {frames_.data(), n};
 }
 

@@ -44,6 +44,10 @@ std::uint16_t Health::fault_flags(const control::Faults& f, double now_s) const 
   set(f.load_stale, bp::fault_load_stale);
   set(f.ed_stale, bp::fault_ed_stale);
   set(f.output_limited, bp::fault_output_limited);
+  set(f.decel_shortfall, bp::fault_decel_shortfall);
+  set(f.decel_excess, bp::fault_decel_excess);
+  set(f.load_implausible, bp::fault_load_implausible);
+  set(f.bogie_fault, bp::fault_bogie_fault);
   set(recent(last_rejected_s_), bp::fault_frame_rejected);
   set(recent(last_bus_error_s_), bp::fault_bus_error);
   set(bus_off_, bp::fault_bus_off);

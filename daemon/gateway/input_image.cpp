@@ -99,6 +99,7 @@ void InputImage::store(const proto::Decoded& d) noexcept {
       b.sliding = {v[s::axle1_slide] != 0, v[s::axle2_slide] != 0};
       b.cylinder_pressure_pa = v[s::cylinder_pressure];
       b.load_pressure_pa = v[s::load_pressure];
+      b.backup_active = v[s::backup_active] != 0;
       break;
     }
     case bp::MessageKind::ed_feedback: {

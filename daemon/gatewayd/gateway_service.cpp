@@ -25,8 +25,8 @@ std::vector<socketcan::Filter> input_filters() {
 }
 
 // "command_stale speed_stale", or "none" without faults; no heap.
-std::array<char, 192> fault_text(std::uint16_t flags) {
-  std::array<char, 192> out{};
+std::array<char, 256> fault_text(std::uint16_t flags) {
+  std::array<char, 256> out{};
   std::size_t n = 0;
   for (const auto& bit : bp::kFaultBitNames) {
     if (!(flags & (1u << bit.value))) continue;
@@ -158,6 +158,27 @@ void GatewayService::report(double now_s) {
     risen_since_log_ = 0;
     onsets_since_log_ = 0;
   }
+  // What supervision finds is logged once, at its onset, with what it found.
+  if (risen & bp::fault_decel_shortfall)
+    log_.error("deceleration shortfall: {:+.2f} m/s^2 against the target of {:.2f} for {:.1f} s: the train brakes "
+               "less than commanded", status.decel_error_mps2, status.target_decel_mps2,
+               config_.control.supervision.decel_time_s);
+  if (risen & bp::fault_decel_excess)
+    log_.warn("deceleration excess: {:+.2f} m/s^2 against the target of {:.2f} for {:.1f} s", status.decel_error_mps2,
+              status.target_decel_mps2, config_.control.supervision.decel_time_s);
+  if (risen & bp::fault_load_implausible)
+    log_.warn("load reading implausible: the closed loop brakes as if the train weighed {:.0f} t, its air springs "
+              "say {:.0f} t (or its pads are that much weaker)",
+              status.load_ratio * status.nominal_mass_kg * 1e-3, status.nominal_mass_kg * 1e-3);
+  if (const auto failed = static_cast<std::uint16_t>(status.failed_bogies & ~logged_failed_bogies_)) {
+    for (std::size_t b = 0; b < control::kMaxBogies; ++b)
+      if (failed & (1u << b))
+        log_.error("bogie {} (car {} bogie {}, BogieFeedback 0x{:03X}) does not follow its target: failed until "
+                   "the next release, its share goes to the others",
+                   b + 1, b / control::kBogiesPerCar + 1, b % control::kBogiesPerCar + 1, 0x200 + b);
+  }
+  logged_failed_bogies_ = status.failed_bogies;
+
   const auto& rejected = gateway_.inputs().rejections();
   if (rejected.total() != logged_rejections_ && rejection_log_.allow(now_s, held)) {
     log_.warn("rejected input frames: {} (length {}, crc {}, out of range {}, counter {}, unexpected sender {})",
@@ -170,9 +191,9 @@ void GatewayService::report(double now_s) {
   if (now_s - last_status_s_ >= 1.0 || !ready_) {
     last_status_s_ = now_s;
     std::snprintf(status_text_.data(), status_text_.size(),
-                  "mode=%s%s faults=%s rejected=%" PRIu64 " overruns=%" PRIu64 " bus_errors=%" PRIu64,
-                  mode_name(status.mode).data(), status.degraded ? "(degraded)" : "", fault_text(flags).data(), rejected.total(),
-                  counters.overruns, counters.bus_errors);
+                  "mode=%s%s faults=%s decel_error=%+.2f rejected=%" PRIu64 " overruns=%" PRIu64 " bus_errors=%" PRIu64,
+                  mode_name(status.mode).data(), status.degraded ? "(degraded)" : "", fault_text(flags).data(),
+                  status.decel_error_mps2, rejected.total(), counters.overruns, counters.bus_errors);
     if (ready_) notifier_.status(status_text_.data());
   }
 

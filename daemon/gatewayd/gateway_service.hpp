@@ -55,7 +55,8 @@ class GatewayService {
   double last_status_s_ = -1e300;
   double last_watchdog_s_ = 0;
   std::uint64_t periods_at_watchdog_ = 0;
-  std::array<char, 320> status_text_{};
+  std::array<char, 384> status_text_{};
+  std::uint16_t logged_failed_bogies_ = 0;
 };
 
 }  // namespace brake::gatewayd

@@ -197,9 +197,10 @@ Campaign parse_campaign(std::string_view toml_text, const std::string& file_name
                           static_cast<int>(node.source().begin.line)});
     }
   }
-  // A TOML table has no order of its own: keep the file's, as people read it.
-  std::stable_sort(c.grid.begin(), c.grid.end(), [](const auto& a, const auto& b) { return a.line < b.line; });
-  std::stable_sort(c.random.begin(), c.random.end(), [](const auto& a, const auto& b) { return a.line < b.line; });
+  // A TOML table has no order of its own: keep the file's, as people read it (one key a line).
+  // (std::sort: libstdc++ 12's stable_sort buffer trips AddressSanitizer under clang.)
+  std::sort(c.grid.begin(), c.grid.end(), [](const auto& a, const auto& b) { return a.line < b.line; });
+  std::sort(c.random.begin(), c.random.end(), [](const auto& a, const auto& b) { return a.line < b.line; });
   if (r.find("draws") && c.random.empty()) r.fail("draws", "draws of what: there is no [random] parameter");
   c.draws = static_cast<std::size_t>(r.integer("draws", 1, 0, 1'000'000));
 

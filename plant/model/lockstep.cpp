@@ -57,6 +57,8 @@ RunResult run_lockstep(const Scenario& scenario, control::Mode mode, const confi
     metrics.sample(train);
   }
   result.metrics = metrics.result(train);
+  result.faults_raised = bus.faults_seen();
+  result.bogies_failed = bus.bogies_failed_seen();
   return result;
 }
 

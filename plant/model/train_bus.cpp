@@ -76,6 +76,14 @@ void TrainBus::receive(const proto::Frame& frame, double now_s) noexcept {
     gateway_ = {static_cast<int>(d.values[s::mode]), d.values[s::beta_hat], d.values[s::beta_hat_final]};
     return;
   }
+  if (d.message->kind == bp::MessageKind::gateway_health) {
+    faults_seen_ |= static_cast<std::uint16_t>(d.values[bp::gateway_health::fault_flags]);
+    return;
+  }
+  if (d.message->kind == bp::MessageKind::gateway_supervision) {
+    bogies_failed_seen_ |= static_cast<std::uint16_t>(d.values[bp::gateway_supervision::failed_bogies]);
+    return;
+  }
   if (d.message->kind != bp::MessageKind::car_target || d.instance >= train_->car_count) return;
   const std::size_t car = d.instance;
   if (now_s - target_time_s_[car] > kTargetTimeoutS) target_checkers_[car].reset();

@@ -41,7 +41,7 @@ class PlantRun {
         model_(config_.train, scenario_),
         bus_(config_.train, scenario_),
         metrics_(config_.train, scenario_),
-        channel_(io, interface, {brake::socketcan::Filter::standard(0x400, 0x700), brake::socketcan::Filter::standard(0x500, 0x7FE)}, 0),
+        channel_(io, interface, {brake::socketcan::Filter::standard(0x400, 0x700), brake::socketcan::Filter::standard(0x500, 0x7FC)}, 0),
         timer_(io, std::chrono::nanoseconds(std::llround(config_.control.period_s * 1e9))),
         lead_in_s_(lead_in_s),
         keep_trace_(keep_trace),
@@ -58,6 +58,7 @@ class PlantRun {
 
   void stop() { timer_.stop(); }
   const bpl::Metrics& metrics() const { return result_.metrics; }
+  const bpl::RunResult& result() const { return result_; }
   const std::vector<bpl::TracePoint>& trace() const { return result_.trace; }
   // The mode the gateway reported most while braking.
   int gateway_mode() const {
@@ -94,6 +95,8 @@ class PlantRun {
                                  g.beta_hat, g.beta_hat_final});
       if (model_.stopped() || model_.time_s() >= scenario_.time_limit_s) {
         result_.metrics = metrics_.result(model_);
+        result_.faults_raised = bus_.faults_seen();
+        result_.bogies_failed = bus_.bogies_failed_seen();
         timer_.stop();
         done_();
         return;
@@ -180,7 +183,7 @@ int main(int argc, char** argv) {
       std::cerr << "brake-plant: " << run.stale_periods() << " periods braked on local backup (targets stale)\n";
     if (run.targets_over_limit())
       std::cerr << "brake-plant: " << run.targets_over_limit() << " target pressures above the maximum\n";
-    if (json) std::cout << bpl::metrics_json(scenario.name, mode, run.metrics()).dump() << "\n";
+    if (json) std::cout << bpl::run_json(scenario.name, mode, run.result()).dump() << "\n";
     else std::cout << bpl::metrics_line(scenario.name, mode, run.metrics()) << "\n";
     return run.metrics().stopped ? 0 : 3;
   } catch (const std::system_error& e) {

@@ -79,8 +79,7 @@ int run_all(const std::filesystem::path& dir, const std::string& config_file, bo
       bpl::write_plot(plot_dir + "/" + name + ".svg", name + " (" + scenarios[i].paper_reference + ")",
                       {{"decel", &d.trace}, {"nominal", &n.trace}});
     if (json) {
-      std::cout << bpl::metrics_json(name, "decel", d.metrics).dump() << "\n"
-                << bpl::metrics_json(name, "nominal", n.metrics).dump() << "\n";
+      std::cout << bpl::run_json(name, "decel", d).dump() << "\n" << bpl::run_json(name, "nominal", n).dump() << "\n";
       continue;
     }
     print_row(name, d.metrics, n.metrics);
@@ -217,7 +216,7 @@ int main(int argc, char** argv) {
     }
     const auto& m = run.metrics;
     if (json) {
-      std::cout << bpl::metrics_json(scenario.name, mode_text, m).dump() << "\n";
+      std::cout << bpl::run_json(scenario.name, mode_text, run).dump() << "\n";
     } else {
       std::cout << bpl::metrics_line(scenario.name, mode_text, m) << "\n";
     }

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "brake/proto/catalogue.hpp"
+
 namespace brake::plant {
 
 namespace {
@@ -65,6 +67,15 @@ std::string metrics_line(const std::string& scenario, const std::string& mode, c
                 m.max_inst_decel_diff_after_buildup, m.valve_actions, m.stop_distance_m, m.stop_distance_error_m,
                 m.stop_distance_error_pct, m.stop_time_s, m.slide_time_s, m.wsp_dumps);
   return line;
+}
+
+nlohmann::json run_json(const std::string& scenario, const std::string& mode, const RunResult& run) {
+  auto j = metrics_json(scenario, mode, run.metrics);
+  auto& faults = j["faults"] = nlohmann::json::array();
+  for (const auto& bit : proto::kFaultBitNames)
+    if (run.faults_raised & (1u << bit.value)) faults.push_back(bit.name);
+  j["failed_bogies"] = run.bogies_failed;
+  return j;
 }
 
 Metrics metrics_from_json(const nlohmann::json& j) {

@@ -25,6 +25,8 @@ config::GatewayConfig load_train(const std::string& file);
 void check_train(const Scenario& scenario, const std::string& config_file);
 
 nlohmann::json metrics_json(const std::string& scenario, const std::string& mode, const Metrics& m);
+// The metrics, and the gateway's faults the run raised by name ("faults": ["decel_excess"]) with the bogies it failed.
+nlohmann::json run_json(const std::string& scenario, const std::string& mode, const RunResult& run);
 std::string metrics_line(const std::string& scenario, const std::string& mode, const Metrics& m);
 // The inverse of metrics_json, for tables of other runs.
 Metrics metrics_from_json(const nlohmann::json& j);

@@ -61,7 +61,7 @@ Busload periodic_busload(std::size_t cars, std::size_t motor_cars, double period
   };
   Busload b;
   b.to_gateway = direction(1 + cars * kBogiesPerCar + motor_cars);
-  b.from_gateway = direction(cars + 2);
+  b.from_gateway = direction(cars + 3);  // CarTarget per car, GatewayStatus, GatewayHealth, GatewaySupervision
   b.total = direction(b.to_gateway.frames_per_period + b.from_gateway.frames_per_period);
   return b;
 }

@@ -31,6 +31,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         if (!std::isfinite(p) || p < 0 || p > config.train.max_cylinder_pressure_pa) std::abort();
       for (double f : o.ed_request_n)
         if (!std::isfinite(f) || f < 0) std::abort();
+      // Supervision's findings go on the bus too.
+      if (!std::isfinite(o.status.decel_error_mps2) || !std::isfinite(o.status.load_ratio) || o.status.load_ratio < 0)
+        std::abort();
     }
   }
   return 0;

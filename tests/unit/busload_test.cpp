@@ -16,8 +16,8 @@ TEST(Busload, FrameBitsMatchCanframelenWorstCase) {
 TEST(Busload, EightCarsAllMotorAt10msFitHalfOf1Mbit) {
   const auto b = bp::periodic_busload(8, 8, 0.010, 1e6);
   EXPECT_EQ(b.to_gateway.frames_per_period, 1u + 16u + 8u);
-  EXPECT_EQ(b.from_gateway.frames_per_period, 8u + 2u);
-  EXPECT_NEAR(b.total.load, 35 * 135 / 0.010 / 1e6, 1e-12);
+  EXPECT_EQ(b.from_gateway.frames_per_period, 8u + 3u);
+  EXPECT_NEAR(b.total.load, 36 * 135 / 0.010 / 1e6, 1e-12);
   EXPECT_LE(b.total.load, 0.50);
 }
 
@@ -25,7 +25,7 @@ TEST(Busload, PaperTrainAt10msFitsHalfOf500kbit) {
   const auto b = bp::periodic_busload(2, 2, 0.010, 500e3);  // worst case: both cars motor
   EXPECT_LE(b.total.load, 0.50);
   const auto paper = bp::periodic_busload(2, 1, 0.010, 500e3);
-  EXPECT_NEAR(paper.total.load, 10 * 135 / 0.010 / 500e3, 1e-12);
+  EXPECT_NEAR(paper.total.load, 11 * 135 / 0.010 / 500e3, 1e-12);
 }
 
 // The exact stuffed length of a frame, checked against can-utils' canframelen

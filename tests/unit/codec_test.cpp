@@ -126,10 +126,10 @@ TEST(Catalogue, EveryStandardIdFindsItsMessageOrNone) {
     EXPECT_LT(address->instance, address->message->instances());
     EXPECT_FALSE(bp::find_address(id, true)) << id;
   }
-  EXPECT_EQ(ours, 1 + bp::kMaxBogies + 2 * bp::kMaxCars + 2);  // command, feedback, ED, targets, status, health
+  EXPECT_EQ(ours, 1 + bp::kMaxBogies + 2 * bp::kMaxCars + 3);  // command, feedback, ED, targets, status, health, supervision
   EXPECT_EQ(bp::find_address(0x200 + bp::kMaxBogies - 1, false)->instance, bp::kMaxBogies - 1);
   EXPECT_FALSE(bp::find_address(0x200 + bp::kMaxBogies, false));
-  EXPECT_FALSE(bp::find_address(0x502, false));
+  EXPECT_FALSE(bp::find_address(0x503, false));
   EXPECT_FALSE(bp::find_address(0x900, false));
   EXPECT_FALSE(bp::find_address(0xFFFFFFFF, false));
 }

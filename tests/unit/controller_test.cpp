@@ -304,15 +304,23 @@ TEST(Controller, StaleCommandBrakesAtFullService) {
   EXPECT_NEAR(loop.decel, 1.175, 0.05);
 }
 
-TEST(Controller, StalePressureFeedbackDropsDecelToNominal) {
+TEST(Controller, StalePressureFeedbackLongerThanARideThroughDropsDecelToNominal) {
   PointMassLoop loop;
   loop.true_friction_motor = loop.true_friction_trailer = 0.5;
   bc::Controller controller(loop.config);
   while (loop.time < 8) loop.advance(controller.step(loop.inputs()));
-  ASSERT_GT(controller.outputs().status.beta_hat_final, 0.2);
+  const double held = controller.outputs().status.beta_hat_final;
+  ASSERT_GT(held, 0.2);
   auto in = loop.inputs();
   in.bogies[1].pressure_valid = false;
-  const auto& out = controller.step(in);
+  // The first period without it is a late frame: reported, the correction held.
+  const auto& first = controller.step(in);
+  EXPECT_TRUE(first.status.faults.pressure_stale);
+  EXPECT_FALSE(first.status.degraded);
+  EXPECT_EQ(first.status.beta_hat_final, held);
+  // Past ride_through_s (0.5 s) it is a loss: nominal.
+  for (int k = 0; k < 50; ++k) controller.step(in);
+  const auto& out = controller.outputs();
   EXPECT_TRUE(out.status.degraded);
   EXPECT_EQ(out.status.mode, bc::Mode::nominal);
   EXPECT_TRUE(out.status.faults.pressure_stale);
@@ -325,18 +333,29 @@ TEST(Controller, ALateFrameIsRiddenThroughButALongLossRestartsTheEstimator) {
   bc::Controller controller(loop.config);
   const double held = brake_until(loop, controller, 8);
   ASSERT_GT(held, 0.2);
+  // Targets of the last period with every input, to compare the gap's with.
+  auto targets = controller.outputs().target_pressure_pa;
+  double largest_move_pa = 0;
   auto stale = [&](int periods) {
     for (int k = 0; k < periods; ++k) {
       auto in = loop.inputs();
       in.bogies[2].speed_valid = false;
       loop.advance(controller.step(in));
-      EXPECT_EQ(controller.outputs().status.mode, bc::Mode::nominal);
+      if (k < 40) {  // well inside ride_through_s (0.5 s)
+        EXPECT_EQ(controller.outputs().status.mode, bc::Mode::decel);
+        for (std::size_t b = 0; b < 4; ++b) {
+          largest_move_pa = std::max(largest_move_pa, std::abs(controller.outputs().target_pressure_pa[b] - targets[b]));
+          targets[b] = controller.outputs().target_pressure_pa[b];
+        }
+      }
     }
     loop.advance(controller.step(loop.inputs()));
   };
-  stale(3);  // 30 ms: a late frame
+  stale(3);  // 30 ms: a late frame, ridden through with the correction held
   EXPECT_EQ(controller.outputs().status.mode, bc::Mode::decel);
   EXPECT_NEAR(controller.outputs().status.beta_hat_final, held, loop.config.control.dead_zone_mps2);
+  // Dropping to nominal would have moved every target by the rate limit (15 kPa a period); held, they barely move.
+  EXPECT_LT(largest_move_pa, 3e3);
   stale(60);  // 0.6 s: longer than ride_through_s, the estimate and its delay start again
   EXPECT_EQ(controller.outputs().status.beta_hat_final, 0.0);
   EXPECT_LT(std::abs(controller.outputs().status.beta_hat), 0.05);

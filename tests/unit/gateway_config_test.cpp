@@ -70,6 +70,18 @@ emergency_decel_mps2 = 1.3
 [limits]
 jerk_limit_mps3 = 1.1
 design_adhesion = 0.17
+[supervision]
+decel_margin_mps2 = 0.16
+decel_time_s = 2.1
+decel_from_s = 6.1
+min_speed_kmh = 5.4
+bogie_band_kpa = 51
+bogie_time_s = 1.6
+cylinder_dead_time_s = 0.31
+cylinder_tau_s = 0.51
+load_margin = 0.26
+load_time_s = 3.1
+load_limit_margin = 0.11
 )", "gw.toml");
   const auto& k = g.control.control;
   const std::pair<double, double> control[] = {
@@ -86,6 +98,14 @@ design_adhesion = 0.17
       {t.fast_decel_mps2, 1.25}, {t.emergency_decel_mps2, 1.3}, {t.jerk_limit_mps3, 1.1}, {t.design_adhesion, 0.17}};
   for (std::size_t i = 0; i < std::size(train); ++i)
     EXPECT_DOUBLE_EQ(train[i].first, train[i].second) << "key #" << i + 1 << " of [brake], [curves], [limits]";
+  const auto& v = g.control.supervision;
+  const std::pair<double, double> supervision[] = {
+      {v.decel_margin_mps2, 0.16}, {v.decel_time_s, 2.1},        {v.decel_from_s, 6.1},
+      {v.min_speed_mps, 1.5},      {v.bogie_band_pa, 51e3},      {v.bogie_time_s, 1.6},
+      {v.cylinder_dead_time_s, 0.31}, {v.cylinder_tau_s, 0.51},  {v.load_margin, 0.26},
+      {v.load_time_s, 3.1},        {v.load_limit_margin, 0.11}};
+  for (std::size_t i = 0; i < std::size(supervision); ++i)
+    EXPECT_NEAR(supervision[i].first, supervision[i].second, 1e-9) << "[supervision] key #" << i + 1;
 }
 
 TEST(GatewayConfig, AnEmptyFileIsThePaperTrain) {

@@ -55,12 +55,13 @@ bp::Frame bogie_frame(std::uint8_t counter, double speed = 30.0) {
 
 }  // namespace
 
-TEST(Gateway, SendsOneTargetPerCarThenStatusAndHealth) {
+TEST(Gateway, SendsOneTargetPerCarThenStatusHealthAndSupervision) {
   Train train;
   bg::Gateway gateway(train.config, {});
   train.send_to(gateway, 0);
   const auto frames = gateway.step(0);
-  ASSERT_EQ(frames.size(), 4u);
+  ASSERT_EQ(frames.size(), 5u);
+  EXPECT_EQ(frames[4].id, 0x502u);
   EXPECT_EQ(frames[0].id, 0x400u);
   EXPECT_EQ(frames[1].id, 0x401u);
   EXPECT_EQ(frames[2].id, 0x500u);
@@ -155,6 +156,9 @@ TEST(Gateway, LostFeedbackIsReportedWithinThreePeriodsAndLostCommandBrakes) {
     periods_to_stale = k + 1;
   EXPECT_TRUE(health_flags(frames) & bp::fault_speed_stale);
   EXPECT_LE(periods_to_stale, 3);
+  // A late frame is ridden through; lost for longer than ride_through_s (0.5 s), the mode degrades.
+  EXPECT_EQ(decode(*find(frames, 0x500)).values[bp::gateway_status::degraded], 0);
+  for (int k = 0; k < 50; ++k, now += kPeriod) frames = gateway.step(now);
   EXPECT_EQ(decode(*find(frames, 0x500)).values[bp::gateway_status::degraded], 1);
   // Then the command times out: loss of command means brake (full service from the fallback).
   for (int k = 0; k < 15; ++k, now += kPeriod) frames = gateway.step(now);

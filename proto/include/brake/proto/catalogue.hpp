@@ -14,7 +14,7 @@
 //   0x200 + 2c+b  BogieFeedback (car c, bogie b, 0-based)  bogie unit -> gateway
 //   0x300 + c     EdFeedback            traction unit of motor car c -> gateway
 //   0x400 + c     CarTarget             gateway -> bogie units and traction unit of car c
-//   0x500, 0x501  GatewayStatus, GatewayHealth   gateway -> diagnosis
+//   0x500..0x502  GatewayStatus, GatewayHealth, GatewaySupervision   gateway -> TCMS and diagnosis
 // All physical values are SI: m/s, m/s^2, Pa, N.
 #include <array>
 #include <cstddef>
@@ -67,8 +67,9 @@ enum class MessageKind : std::uint8_t {
   car_target,
   gateway_status,
   gateway_health,
+  gateway_supervision,
 };
-inline constexpr std::size_t kMessageKinds = 6;
+inline constexpr std::size_t kMessageKinds = 7;
 
 struct MessageSpec {
   MessageKind kind;
@@ -115,6 +116,9 @@ enum Signal : std::size_t {
   fault_flags, rejected_frames, overruns, bus_errors, tx_dropped, restarts, count
 };
 }
+namespace gateway_supervision {
+enum Signal : std::size_t { failed_bogies, decel_error, load_ratio, count };
+}
 
 // Values of BrakeCommand.brake_mode.
 enum class BrakeMode : std::uint8_t { release = 0, service = 1, fast = 2, emergency = 3, ato = 4 };
@@ -135,11 +139,16 @@ enum FaultBit : std::uint16_t {
   fault_overrun = 1u << 9,
   fault_tx_dropped = 1u << 10,
   fault_output_limited = 1u << 11,
+  fault_decel_shortfall = 1u << 12,
+  fault_decel_excess = 1u << 13,
+  fault_load_implausible = 1u << 14,
+  fault_bogie_fault = 1u << 15,
 };
-inline constexpr std::array<ValueName, 12> kFaultBitNames{{
+inline constexpr std::array<ValueName, 16> kFaultBitNames{{
     {0, "command_stale"}, {1, "speed_stale"}, {2, "pressure_stale"}, {3, "load_stale"},
     {4, "ed_stale"}, {5, "frame_rejected"}, {6, "bus_error"}, {7, "bus_off"},
     {8, "interface_down"}, {9, "overrun"}, {10, "tx_dropped"}, {11, "output_limited"},
+    {12, "decel_shortfall"}, {13, "decel_excess"}, {14, "load_implausible"}, {15, "bogie_fault"},
 }};
 
 inline constexpr std::array<ValueName, 5> kBrakeModeNames{{
@@ -189,12 +198,18 @@ inline constexpr std::array<SignalSpec, gateway_status::count> kGatewayStatusSig
 }};
 
 inline constexpr std::array<SignalSpec, gateway_health::count> kGatewayHealthSignals{{
-    {"fault_flags", 12, 12, 1, 0, 0, 4095, "", "Active faults, one bit each (see VAL_ of fault bits in comments)"},
-    {"rejected_frames", 24, 8, 1, 0, 0, 255, "", "Rejected input frames, wrapping count"},
-    {"overruns", 32, 8, 1, 0, 0, 255, "", "Control periods that missed their deadline, wrapping count"},
-    {"bus_errors", 40, 8, 1, 0, 0, 255, "", "CAN error frames seen, wrapping count"},
-    {"tx_dropped", 48, 8, 1, 0, 0, 255, "", "Output frames dropped on a full transmit queue, wrapping count"},
-    {"restarts", 56, 8, 1, 0, 0, 255, "", "Socket reopenings after interface loss, wrapping count"},
+    {"fault_flags", 12, 16, 1, 0, 0, 65535, "", "Active faults, one bit each (see VAL_ of fault bits in comments)"},
+    {"rejected_frames", 28, 8, 1, 0, 0, 255, "", "Rejected input frames, wrapping count"},
+    {"overruns", 36, 8, 1, 0, 0, 255, "", "Control periods that missed their deadline, wrapping count"},
+    {"bus_errors", 44, 8, 1, 0, 0, 255, "", "CAN error frames seen, wrapping count"},
+    {"tx_dropped", 52, 8, 1, 0, 0, 255, "", "Output frames dropped on a full transmit queue, wrapping count"},
+    {"restarts", 60, 4, 1, 0, 0, 15, "", "Socket reopenings after interface loss, wrapping count"},
+}};
+
+inline constexpr std::array<SignalSpec, gateway_supervision::count> kGatewaySupervisionSignals{{
+    {"failed_bogies", 12, 16, 1, 0, 0, 65535, "", "Bit b: bogie b (BogieFeedback 0x200 + b) does not follow its target; failed until the next release"},
+    {"decel_error", 28, 12, 0.001, -2.048, -2.048, 2.047, "m/s^2", "Measured minus target deceleration, as supervision last judged it"},
+    {"load_ratio", 40, 9, 0.01, 0, 0, 5.11, "", "Mass the closed loop brakes as over the load reading's (above 1: heavier or weaker pads)"},
 }};
 
 inline constexpr std::array<MessageSpec, kMessageKinds> kCatalogue{{
@@ -210,6 +225,8 @@ inline constexpr std::array<MessageSpec, kMessageKinds> kCatalogue{{
      "Control state of the gateway"},
     {MessageKind::gateway_health, "GatewayHealth", 0x501, Addressing::single, Sender::gateway, kGatewayHealthSignals,
      "Faults and counters of the gateway"},
+    {MessageKind::gateway_supervision, "GatewaySupervision", 0x502, Addressing::single, Sender::gateway,
+     kGatewaySupervisionSignals, "Brake-performance supervision: failed bogies, deceleration error, load plausibility"},
 }};
 
 constexpr const MessageSpec& spec(MessageKind kind) { return kCatalogue[static_cast<std::size_t>(kind)]; }

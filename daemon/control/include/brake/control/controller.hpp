@@ -7,6 +7,7 @@
 
 #include "brake/control/beta_estimator.hpp"
 #include "brake/control/reference_speed.hpp"
+#include "brake/control/supervision.hpp"
 #include "brake/control/train_config.hpp"
 #include "brake/control/wheel_calibration.hpp"
 
@@ -27,6 +28,7 @@ struct BogieInput {
   std::array<bool, kAxlesPerBogie> sliding{};
   double cylinder_pressure_pa = 0;
   double load_pressure_pa = 0;
+  bool backup_active = false;  // the bogie unit brakes on its own: it has lost our targets
   bool speed_valid = false;
   bool pressure_valid = false;
   bool load_valid = false;
@@ -52,6 +54,11 @@ struct Faults {
   bool load_stale = false;
   bool ed_stale = false;
   bool output_limited = false;  // a pressure hit p_max or the adhesion limit, or a non-finite value was replaced
+  // Supervision (supervision.hpp):
+  bool decel_shortfall = false;  // the train brakes less than commanded: the TCMS must know
+  bool decel_excess = false;
+  bool load_implausible = false; // the loop needs much more force than the load reading says
+  bool bogie_fault = false;      // a bogie does not follow its target (failed_bogies says which)
 };
 
 struct Status {
@@ -67,6 +74,10 @@ struct Status {
   double nominal_mass_kg = 0;      // including rotating mass
   double nominal_force_n = 0;      // F_B_nom from feedback, Eq. (3)
   double target_force_n = 0;
+  double decel_error_mps2 = 0;      // measured - target, as supervision last judged it
+  double load_ratio = 1;            // the mass the loop brakes as over the load reading's
+  double defended_mass_kg = 0;      // the static mass the adhesion limits are drawn for
+  std::uint16_t failed_bogies = 0;  // bit b: bogie b failed until the next release
   Faults faults;
 };
 
@@ -87,16 +98,19 @@ class Controller {
  private:
   struct Masses {
     std::array<double, kMaxBogies> static_kg{};
+    std::array<double, kMaxBogies> aw3_kg{};  // at crush load: the most a bogie can carry
     double static_total_kg = 0;
     double equivalent_total_kg = 0;
   };
   Masses masses(const Inputs& in, Faults& faults) const noexcept;
   double commanded_decel(const CommandInput& cmd, double speed) const noexcept;
+  void supervise(const Inputs& in, bool braking, bool watched, double load_ratio) noexcept;
   double nominal_force(const Inputs& in, bool& pressures_ok, bool& ed_ok) const noexcept;
   double disturbance_correction(bool braking, bool usable, bool sliding, double speed,
                                 double nominal_decel) noexcept;
   double pi_correction(bool braking, bool sliding, double target, double measured) noexcept;
-  void blend(const Inputs& in, double target_force, const Masses& m, double speed, bool speed_ok) noexcept;
+  void blend(const Inputs& in, double target_force, const Masses& m, double defended_factor, double speed,
+             bool speed_ok) noexcept;
   double bogie_friction(std::size_t bogie) const noexcept;
 
   Config config_;
@@ -104,6 +118,11 @@ class Controller {
   BetaEstimator estimator_;
   ReferenceSpeed reference_;
   WheelCalibration wheels_;
+  DecelSupervision decel_supervision_;
+  BogieSupervision bogie_supervision_;
+  LoadPlausibility load_plausibility_;
+  std::array<double, kMaxBogies> pmax_force_n_{};  // what each bogie gives at p_max, by the preset
+  double since_initiation_s_ = 0;
   bool estimating_ = false;
   double braking_time_s_ = 0;
   double gap_s_ = 0;         // how long the feedback has been unusable while braking
@@ -112,6 +131,7 @@ class Controller {
   double since_slide_s_ = 1e9;
   double beta_final_ = 0;
   double pi_integral_ = 0;
+  double pi_held_ = 0;       // the PI correction of the last period with a speed
   double target_decel_ = 0;
   std::array<double, kMaxBogies> fallback_pressure_pa_{};
   Outputs out_;

@@ -97,9 +97,25 @@ struct ControlConfig {
   double reference_accel_limit_mps2 = 1.5;
 };
 
+// What the gateway watches around the control (supervision.hpp).
+struct SupervisionConfig {
+  double decel_margin_mps2 = 0.15;   // decel_shortfall / decel_excess beyond this
+  double decel_time_s = 2.0;         // for this long
+  double decel_from_s = 6.0;         // after initiation: the build-up and decel's switch-on (4 s + 2 s) are no faults
+  double min_speed_mps = 5 / 3.6;    // below, the last metres: deceleration is not measured well enough
+  double bogie_band_pa = 50e3;       // a bogie this far from what its target should have given ...
+  double bogie_time_s = 1.5;         // ... for this long has failed
+  double cylinder_dead_time_s = 0.3; // how a working cylinder follows its target
+  double cylinder_tau_s = 0.5;
+  double load_margin = 0.25;         // the loop needs this much more force than the load reading says ...
+  double load_time_s = 3.0;          // ... for this long: the reading is implausible
+  double load_limit_margin = 0.1;    // the mass the limits defend: at most AW3 plus this
+};
+
 struct Config {
   TrainConfig train;
   ControlConfig control;
+  SupervisionConfig supervision;
 };
 
 // The paper's test train: 1 motor car + 1 trailer, Table 1 curves, preset

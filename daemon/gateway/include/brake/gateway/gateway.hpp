@@ -16,7 +16,7 @@ namespace brake::gateway {
 
 class Gateway {
  public:
-  static constexpr std::size_t kMaxOutputFrames = control::kMaxCars + 2;
+  static constexpr std::size_t kMaxOutputFrames = control::kMaxCars + 3;
 
   // Throws std::invalid_argument on an invalid configuration.
   Gateway(const control::Config& config, const Timeouts& timeouts);
@@ -47,6 +47,7 @@ class Gateway {
   std::array<std::uint8_t, control::kMaxCars> car_target_counters_{};
   std::uint8_t status_counter_ = 0;
   std::uint8_t health_counter_ = 0;
+  std::uint8_t supervision_counter_ = 0;
   std::uint16_t fault_flags_ = 0;
   std::array<proto::Frame, kMaxOutputFrames> frames_{};
 };

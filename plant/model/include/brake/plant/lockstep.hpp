@@ -1,6 +1,7 @@
 #pragma once
 // brake-sim's core: the plant and the very gateway period of the daemon in one
 // loop, exchanging every control period the frames the bus would carry.
+#include <cstdint>
 #include <vector>
 
 #include "brake/config/gateway_config.hpp"
@@ -16,6 +17,10 @@ struct TracePoint {
 
 struct RunResult {
   Metrics metrics;
+  // Every GatewayHealth fault bit raised in any period, and every bogie the
+  // gateway failed (GatewaySupervision), or-ed over the run, as the bus carried them.
+  std::uint16_t faults_raised = 0;
+  std::uint16_t bogies_failed = 0;
   std::vector<TracePoint> trace;  // one point per control period when asked for
 };
 

@@ -41,6 +41,9 @@ class TrainBus {
   // Accepted targets above the train's maximum cylinder pressure: a bogie unit clamps them; there should be none.
   std::uint64_t targets_over_limit() const noexcept { return over_limit_; }
   const GatewayView& gateway() const noexcept { return gateway_; }
+  // Every GatewayHealth fault bit and every GatewaySupervision failed bogie seen so far, or-ed.
+  std::uint16_t faults_seen() const noexcept { return faults_seen_; }
+  std::uint16_t bogies_failed_seen() const noexcept { return bogies_failed_seen_; }
 
  private:
   const control::TrainConfig* train_;
@@ -54,6 +57,7 @@ class TrainBus {
   std::uint64_t rejected_ = 0;
   std::uint64_t over_limit_ = 0;
   GatewayView gateway_;
+  std::uint16_t faults_seen_ = 0, bogies_failed_seen_ = 0;
   std::array<proto::Frame, kMaxFrames> frames_{};
 };
 

@@ -1,0 +1,81 @@
+#pragma once
+// Brake-performance supervision, in every mode: does the train decelerate as
+// commanded, does every bogie follow its target, and does the load reading
+// agree with what the closed loop finds. Each a small state machine fed once
+// per period; the controller acts on what they find. Pure, no heap.
+#include <array>
+#include <bitset>
+
+#include "brake/control/train_config.hpp"
+
+namespace brake::control {
+
+// The train decelerating less (shortfall) or more (excess) than its target by
+// more than the margin for longer than the time, while watched: braking, past
+// the build-up and decel's switch-on, above the speed where deceleration can
+// be measured, no axle sliding. Clears after as long within the margin, and on release.
+class DecelSupervision {
+ public:
+  DecelSupervision(const SupervisionConfig& config, double period_s) noexcept : c_(config), dt_(period_s) {}
+  void update(bool braking, bool watched, double target_mps2, double measured_mps2) noexcept;
+  bool shortfall() const noexcept { return shortfall_; }
+  bool excess() const noexcept { return excess_; }
+  double error_mps2() const noexcept { return error_; }  // measured - target, the last watched period
+
+ private:
+  SupervisionConfig c_;
+  double dt_;
+  double below_s_ = 0, above_s_ = 0, within_s_ = 0;
+  bool shortfall_ = false, excess_ = false;
+  double error_ = 0;
+};
+
+// A bogie whose measured pressure stays further than the band from what its
+// target should have given by now (the target through the cylinder's dead
+// time and lag) for longer than the time, outside WSP activity, or that
+// reports its local backup, is failed until the next release. Far beyond
+// the band the time shortens in proportion: n bands off, a (n - 1)th of it.
+class BogieSupervision {
+ public:
+  BogieSupervision(const SupervisionConfig& config, double period_s) noexcept;
+  // targets_pa: what the gateway commanded last period; measured_pa and the
+  // rest: this period's feedback of each bogie.
+  void update(bool braking, std::size_t bogies, const std::array<double, kMaxBogies>& targets_pa,
+              const std::array<double, kMaxBogies>& measured_pa, const std::bitset<kMaxBogies>& measured,
+              const std::bitset<kMaxBogies>& wsp_active, const std::bitset<kMaxBogies>& backup) noexcept;
+  const std::bitset<kMaxBogies>& failed() const noexcept { return failed_; }
+  double expected_pa(std::size_t bogie) const noexcept { return expected_[bogie]; }
+
+ private:
+  static constexpr std::size_t kDelaySlots = 128;  // dead times up to 1.28 s at 10 ms
+  SupervisionConfig c_;
+  double dt_;
+  std::size_t dead_periods_;
+  double lag_gain_;
+  std::array<std::array<double, kDelaySlots>, kMaxBogies> history_{};
+  std::size_t head_ = 0;
+  std::array<double, kMaxBogies> expected_{}, off_s_{};
+  std::bitset<kMaxBogies> failed_;
+};
+
+// The load reading against the mass the closed loop brakes as: when the train
+// needs more than the margin more force than its reading says, for longer
+// than the time, the reading is implausible (low). Latched until standstill.
+// The loop cannot tell a heavier train from weaker pads: either raises it.
+class LoadPlausibility {
+ public:
+  LoadPlausibility(const SupervisionConfig& config, double period_s) noexcept : c_(config), dt_(period_s) {}
+  // implied_over_reading: the mass the loop implies over the reading's (1 when they agree).
+  void update(bool watched, bool standstill, double implied_over_reading) noexcept;
+  bool implausible() const noexcept { return implausible_; }
+  double worst_ratio() const noexcept { return worst_; }
+
+ private:
+  SupervisionConfig c_;
+  double dt_;
+  double beyond_s_ = 0;
+  bool implausible_ = false;
+  double worst_ = 1;
+};
+
+}  // namespace brake::control

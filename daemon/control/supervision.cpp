@@ -1,0 +1,72 @@
+#include "brake/control/supervision.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace brake::control {
+
+void DecelSupervision::update(bool braking, bool watched, double target_mps2, double measured_mps2) noexcept {
+  if (!braking) {
+    below_s_ = above_s_ = within_s_ = 0;
+    shortfall_ = excess_ = false;
+    error_ = 0;
+    return;
+  }
+  if (!watched) return;  // hold what was found: a slide or the last metres say nothing new
+  error_ = measured_mps2 - target_mps2;
+  below_s_ = error_ < -c_.decel_margin_mps2 ? below_s_ + dt_ : 0;
+  above_s_ = error_ > c_.decel_margin_mps2 ? above_s_ + dt_ : 0;
+  within_s_ = std::abs(error_) <= c_.decel_margin_mps2 ? within_s_ + dt_ : 0;
+  if (below_s_ >= c_.decel_time_s) shortfall_ = true;
+  if (above_s_ >= c_.decel_time_s) excess_ = true;
+  if (within_s_ >= c_.decel_time_s) shortfall_ = excess_ = false;
+}
+
+BogieSupervision::BogieSupervision(const SupervisionConfig& config, double period_s) noexcept
+    : c_(config),
+      dt_(period_s),
+      dead_periods_(std::min(kDelaySlots - 1, static_cast<std::size_t>(std::lround(config.cylinder_dead_time_s / period_s)))),
+      lag_gain_(1 - std::exp(-period_s / config.cylinder_tau_s)) {}
+
+void BogieSupervision::update(bool braking, std::size_t bogies, const std::array<double, kMaxBogies>& targets_pa,
+                              const std::array<double, kMaxBogies>& measured_pa, const std::bitset<kMaxBogies>& measured,
+                              const std::bitset<kMaxBogies>& wsp_active, const std::bitset<kMaxBogies>& backup) noexcept {
+  const std::size_t delayed = (head_ + kDelaySlots - dead_periods_) % kDelaySlots;
+  for (std::size_t b = 0; b < bogies && b < kMaxBogies; ++b) {
+    history_[b][head_] = targets_pa[b];
+    // The model of a bogie that works: the target a dead time ago, through the cylinder's lag.
+    expected_[b] += (history_[b][delayed] - expected_[b]) * lag_gain_;
+    if (!braking) {
+      failed_[b] = false;
+      off_s_[b] = 0;
+      continue;
+    }
+    if (backup[b]) failed_[b] = true;
+    // A WSP dump is meant to miss the target, and without a reading there is nothing to judge.
+    if (wsp_active[b] || !measured[b]) {
+      off_s_[b] = 0;
+      continue;
+    }
+    // Beyond the band for the time fails it; a bogie many bands off (cut out,
+    // a burst hose) sooner, in proportion: at twice the band the time, at seven a sixth of it.
+    const double off = std::abs(measured_pa[b] - expected_[b]);
+    off_s_[b] = off > c_.bogie_band_pa ? off_s_[b] + dt_ * std::max(1.0, off / c_.bogie_band_pa - 1) : 0;
+    if (off_s_[b] >= c_.bogie_time_s) failed_[b] = true;
+  }
+  head_ = (head_ + 1) % kDelaySlots;
+}
+
+void LoadPlausibility::update(bool watched, bool standstill, double implied_over_reading) noexcept {
+  if (standstill) {
+    beyond_s_ = 0;
+    implausible_ = false;
+    worst_ = 1;
+    return;
+  }
+  if (!watched || !std::isfinite(implied_over_reading)) return;
+  beyond_s_ = implied_over_reading > 1 + c_.load_margin ? beyond_s_ + dt_ : 0;
+  if (beyond_s_ >= c_.load_time_s) implausible_ = true;
+  worst_ = std::max(worst_, implied_over_reading);
+}
+
+}  // namespace brake::control

@@ -1,0 +1,140 @@
+// The supervision's state machines on their own: deceleration shortfall and
+// excess, a bogie that does not follow, a load reading the loop contradicts.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "brake/control/supervision.hpp"
+
+namespace bc = brake::control;
+
+namespace {
+
+constexpr double kDt = 0.01;
+
+// Periods of `seconds`.
+int periods(double seconds) { return static_cast<int>(std::lround(seconds / kDt)); }
+
+}  // namespace
+
+TEST(DecelSupervision, AShortfallIsRaisedAfterItsTimeBeyondTheMarginAndClearsAfterAsLongWithin) {
+  const bc::SupervisionConfig c;  // 0.15 m/s^2 for 2 s
+  bc::DecelSupervision s(c, kDt);
+  for (int k = 0; k < periods(1.9); ++k) s.update(true, true, 1.0, 0.8);
+  EXPECT_FALSE(s.shortfall());
+  for (int k = 0; k < periods(0.2); ++k) s.update(true, true, 1.0, 0.8);
+  EXPECT_TRUE(s.shortfall());
+  EXPECT_FALSE(s.excess());
+  EXPECT_NEAR(s.error_mps2(), -0.2, 1e-12);
+  // Not watched (a slide, the last metres): what was found holds.
+  for (int k = 0; k < periods(5); ++k) s.update(true, false, 1.0, 1.0);
+  EXPECT_TRUE(s.shortfall());
+  // Back within the margin for its time: cleared.
+  for (int k = 0; k < periods(1.9); ++k) s.update(true, true, 1.0, 0.9);
+  EXPECT_TRUE(s.shortfall());
+  for (int k = 0; k < periods(0.2); ++k) s.update(true, true, 1.0, 0.9);
+  EXPECT_FALSE(s.shortfall());
+  // An interrupted excess starts its time again.
+  for (int k = 0; k < periods(1.5); ++k) s.update(true, true, 1.0, 1.2);
+  s.update(true, true, 1.0, 1.1);
+  for (int k = 0; k < periods(1.5); ++k) s.update(true, true, 1.0, 1.2);
+  EXPECT_FALSE(s.excess());
+  for (int k = 0; k < periods(0.6); ++k) s.update(true, true, 1.0, 1.2);
+  EXPECT_TRUE(s.excess());
+  // Release clears everything.
+  s.update(false, false, 0, 0);
+  EXPECT_FALSE(s.excess());
+}
+
+namespace {
+
+// A bogie that works: its pressure follows the target 0.3 s late with a 0.45 s
+// lag (the bench's valves), within the hold band and with transducer noise.
+struct Cylinder {
+  double pressure = 0;
+  std::array<double, 30> delay{};
+  std::size_t head = 0;
+  double step(double target, int k) {
+    const double delayed = delay[head];
+    delay[head] = target;
+    head = (head + 1) % delay.size();
+    pressure += (delayed - pressure) * (1 - std::exp(-kDt / 0.45));
+    return pressure + 1.5e3 * std::sin(0.7 * k) + 8e3;  // noise, and 8 kPa held off in the hold band
+  }
+};
+
+struct Bogies {
+  bc::BogieSupervision s{bc::SupervisionConfig{}, kDt};
+  std::array<double, bc::kMaxBogies> target{}, measured{};
+  std::bitset<bc::kMaxBogies> have = std::bitset<bc::kMaxBogies>().set(), wsp, backup;
+  void update(bool braking = true) { s.update(braking, 4, target, measured, have, wsp, backup); }
+};
+
+}  // namespace
+
+TEST(BogieSupervision, ABogieThatFollowsThroughAStepAndARampIsNeverFailed) {
+  Bogies b;
+  Cylinder cylinder;
+  for (int k = 0; k < periods(20); ++k) {
+    // A full-service step, then an ATO-like ramp down and up.
+    const double t = k * kDt;
+    const double target = t < 8 ? 450e3 : 450e3 - 150e3 * std::sin(0.5 * (t - 8));
+    b.target.fill(target);
+    b.measured.fill(cylinder.step(target, k));
+    b.update();
+    ASSERT_FALSE(b.s.failed().any()) << "at " << t << " s";
+  }
+}
+
+TEST(BogieSupervision, ACutOutALeakAndABackupAreFailedWsPDumpsAreNot) {
+  Bogies b;
+  Cylinder cylinders[4];
+  bool raised_late = false;
+  double cut_out_failed_at = -1;
+  for (int k = 0; k < periods(10); ++k) {
+    const double t = k * kDt;
+    b.target.fill(400e3);
+    for (std::size_t i = 0; i < 4; ++i) b.measured[i] = cylinders[i].step(400e3, k);
+    b.measured[1] = 0;                                          // cut out: never fills
+    if (t > 5) b.measured[2] = std::min(b.measured[2], 320e3);  // a leak from 5 s: 80 kPa short
+    b.wsp[3] = t > 4 && t < 7;                                  // WSP dumps bogie 4 for 3 s
+    if (b.wsp[3]) b.measured[3] = 50e3;
+    b.update();
+    if (t < 0.5) {
+      EXPECT_FALSE(b.s.failed()[1]) << t;  // 400 kPa off, eight bands: 1.5 s / 7, after its dead time and lag
+    }
+    if (t > 6.6 && !b.s.failed()[2]) raised_late = true;        // 1.5 s after the leak's onset (1.6 bands: the full time)
+    if (cut_out_failed_at < 0 && b.s.failed()[1]) cut_out_failed_at = t;
+  }
+  EXPECT_TRUE(b.s.failed()[1]);
+  EXPECT_LT(cut_out_failed_at, 1.0);  // far off: sooner than the time
+  EXPECT_TRUE(b.s.failed()[2]);
+  EXPECT_FALSE(raised_late);
+  EXPECT_FALSE(b.s.failed()[3]);
+  EXPECT_FALSE(b.s.failed()[0]);
+  // A bogie unit on its local backup has lost our targets: failed at once.
+  b.backup[0] = true;
+  b.update();
+  EXPECT_TRUE(b.s.failed()[0]);
+  // Until the next release.
+  b.backup.reset();
+  b.update(false);
+  EXPECT_FALSE(b.s.failed().any());
+}
+
+TEST(LoadPlausibility, ALoopNeedingMoreThanTheMarginMoreForceThanTheReadingSaysIsLatchedUntilStandstill) {
+  const bc::SupervisionConfig c;  // 25 % for 3 s
+  bc::LoadPlausibility p(c, kDt);
+  for (int k = 0; k < periods(10); ++k) p.update(true, false, 1.2);
+  EXPECT_FALSE(p.implausible());
+  for (int k = 0; k < periods(2.9); ++k) p.update(true, false, 1.4);
+  EXPECT_FALSE(p.implausible());
+  for (int k = 0; k < periods(0.2); ++k) p.update(true, false, 1.4);
+  EXPECT_TRUE(p.implausible());
+  EXPECT_DOUBLE_EQ(p.worst_ratio(), 1.4);
+  // Lighter than read (or stronger pads) is the safe direction: not this fault. Latched meanwhile.
+  for (int k = 0; k < periods(10); ++k) p.update(true, false, 0.6);
+  EXPECT_TRUE(p.implausible());
+  p.update(false, true, 1.0);
+  EXPECT_FALSE(p.implausible());
+}
