@@ -42,7 +42,7 @@ done
 
 "$brakectl" dbc | cmp -s - "$src/proto/brake.dbc" || fail "brakectl dbc differs from proto/brake.dbc"
 load=$("$brakectl" busload --cars 8 --motor-cars 8 --period-ms 10 --bitrate 1000000)
-expect "$load" "total          35 frames/period    472500 bit/s  47.25 %"
+expect "$load" "total          36 frames/period    486000 bit/s  48.60 %"
 load=$("$brakectl" busload --cars 2 --motor-cars 1 --period-ms 10 --bitrate 500000)
-expect "$load" "total          10 frames/period    135000 bit/s  27.00 %"
+expect "$load" "total          11 frames/period    148500 bit/s  29.70 %"
 echo "brakectl: all checks passed"
