@@ -67,7 +67,8 @@ const std::vector<std::string>& known_keys() {
         "load.air_spring_aw0_kpa", "load.air_spring_aw3_kpa",
         "curves.full_service", "curves.ed_capability",
         "limits.max_cylinder_pressure_kpa", "limits.pressure_rate_limit_kpa_per_s",
-        "supervision.min_speed_kmh", "supervision.bogie_band_kpa"};
+        "supervision.min_speed_kmh", "supervision.bogie_band_kpa",
+        "holding.speed_kmh", "holding.pressure_fraction", "holding.release_time_s", "holding.rollback_kmh"};
     for (const auto& n : kControlNumbers) k.emplace_back(n.key);
     for (const auto& n : kBrakeNumbers) k.emplace_back(n.key);
     for (const auto& n : kTrainNumbers) k.emplace_back(n.key);
@@ -155,6 +156,11 @@ GatewayConfig parse_gateway_config(std::string_view toml_text, const std::string
   for (const auto& n : kSupervisionNumbers) v.*n.member = num(n.key, v.*n.member);
   v.min_speed_mps = num("supervision.min_speed_kmh", v.min_speed_mps * 3.6) * kKmh;
   v.bogie_band_pa = num("supervision.bogie_band_kpa", v.bogie_band_pa * 1e-3) * 1e3;
+  auto& h = g.control.holding;
+  h.speed_mps = num("holding.speed_kmh", h.speed_mps * 3.6) * kKmh;
+  h.pressure_fraction = num("holding.pressure_fraction", h.pressure_fraction);
+  h.release_time_s = num("holding.release_time_s", h.release_time_s);
+  h.rollback_mps = num("holding.rollback_kmh", h.rollback_mps * 3.6) * kKmh;
 
   const auto errors = control::validate(g.control);
   if (!errors.empty()) {

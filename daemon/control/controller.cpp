@@ -22,7 +22,8 @@ Controller::Controller(const Config& config)
       wheels_(config.control.period_s),
       decel_supervision_(config.supervision, config.control.period_s),
       bogie_supervision_(config.supervision, config.control.period_s),
-      load_plausibility_(config.supervision, config.control.period_s) {
+      load_plausibility_(config.supervision, config.control.period_s),
+      holding_(config.holding, config.control.period_s) {
   const auto errors = validate(config);
   if (!errors.empty()) throw std::invalid_argument("invalid configuration: " + errors.front());
   // Where a computed pressure is not finite, the bogie gets its AW3 full-service pressure.
@@ -196,6 +197,32 @@ void Controller::supervise(const Inputs& in, bool braking, bool watched, double 
   out_.status.failed_bogies = static_cast<std::uint16_t>(bogie_supervision_.failed().to_ulong());
 }
 
+// The holding brake: at standstill every bogie keeps at least its holding
+// pressure, the fraction of its full-service pressure at its load reading,
+// until traction that carries the train takes over.
+void Controller::hold(const Inputs& in, bool braking, double speed, bool speed_ok, const Masses& m) noexcept {
+  const auto& t = config_.train;
+  if (braking && speed > 1.0 && estimating_) holding_beta_ = beta_hat_;
+  double tractive = 0;
+  for (std::size_t c = 0; c < t.car_count; ++c)
+    if (t.cars[c].motor && in.ed[c].valid) tractive += std::max(0.0, finite_or(in.ed[c].tractive_n, 0.0));
+  // Without a speed the train is not known to stand: it holds nothing new (a
+  // hold in place stays, and its roll-back watch waits for the speed).
+  if (speed_ok)
+    holding_.update(braking, speed, in.command.valid && in.command.traction_request, tractive,
+                    m.static_total_kg * std::max(0.0, holding_beta_));
+  hold_floor_pa_.fill(0);
+  if (holding_.holding()) {
+    const double decel = t.full_service_decel(0.0) * config_.holding.pressure_fraction;
+    for (std::size_t b = 0; b < t.bogie_count(); ++b) {
+      const double mass = m.static_kg[b] * (1 + t.cars[b / kBogiesPerCar].rotating_mass_factor);
+      hold_floor_pa_[b] = std::min(t.max_cylinder_pressure_pa, bogie_pressure_pa(t.brake, bogie_friction(b), mass * decel));
+    }
+  }
+  out_.status.holding_brake = holding_.holding();
+  out_.status.rollback = holding_.rollback();
+}
+
 void Controller::blend(const Inputs& in, double target_force, const Masses& m, double defended_factor, double speed,
                        bool speed_ok) noexcept {
   const auto& t = config_.train;
@@ -286,6 +313,7 @@ void Controller::blend(const Inputs& in, double target_force, const Masses& m, d
         pressure = t.max_cylinder_pressure_pa;
         faults.output_limited = true;
       }
+      pressure = std::max(pressure, hold_floor_pa_[b]);
       if (!emergency) {
         const double step = t.pressure_rate_limit_pa_per_s * dt_;
         const double last = out_.target_pressure_pa[b];
@@ -303,11 +331,12 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   s.faults = {};
 
   // Loss of command means brake: a stale command is full-service braking.
+  // So is a train that rolled while held, until the driver asks for traction.
   CommandInput cmd = in.command;
-  if (!cmd.valid) {
-    s.faults.command_stale = true;
+  if (!cmd.valid) s.faults.command_stale = true;
+  if (!cmd.valid || (holding_.rollback() && !cmd.traction_request)) {
     cmd = {.demand = Demand::service, .service_level = 1.0, .ato_target_mps2 = 0, .emergency_traction = false,
-           .valid = true};
+           .traction_request = cmd.valid && cmd.traction_request, .valid = true};
   }
 
   const Masses m = masses(in, s.faults);
@@ -395,6 +424,7 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   const bool watched = braking && since_initiation_s_ >= config_.supervision.decel_from_s && speed_ok &&
                        speed >= config_.supervision.min_speed_mps && !sliding;
   supervise(in, braking, watched, load_ratio);
+  hold(in, braking, speed, speed_ok, m);
   blend(in, force, m, load_ratio, speed, speed_ok);
 
   s.mode = mode;

@@ -110,6 +110,12 @@ std::vector<std::string> validate(const Config& config) {
   require(v.load_margin > 0 && v.load_margin <= 2, "supervision.load_margin", "in (0, 2]");
   require(v.load_time_s > 0 && v.load_time_s <= 60, "supervision.load_time_s", "in (0, 60] s");
   require(v.load_limit_margin >= 0 && v.load_limit_margin <= 1, "supervision.load_limit_margin", "0 to 1");
+  const auto& h = config.holding;
+  require(h.speed_mps > 0 && h.speed_mps <= 5 / 3.6, "holding.speed_kmh", "in (0, 5] km/h");
+  require(h.pressure_fraction > 0 && h.pressure_fraction <= 1.5, "holding.pressure_fraction", "in (0, 1.5]");
+  require(h.release_time_s >= 0 && h.release_time_s <= 60, "holding.release_time_s", "0 to 60 s");
+  require(h.rollback_mps > 0 && h.rollback_mps < h.speed_mps, "holding.rollback_kmh",
+          "positive and below holding.speed_kmh");
   return errors;
 }
 

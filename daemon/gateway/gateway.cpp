@@ -78,6 +78,8 @@ std::span<const proto::Frame> Gateway::step(double now_s) noexcept {
   sv[u::failed_bogies] = out.status.failed_bogies;
   sv[u::decel_error] = out.status.decel_error_mps2;
   sv[u::load_ratio] = out.status.load_ratio;
+  sv[u::holding_brake] = out.status.holding_brake ? 1 : 0;
+  sv[u::rollback] = out.status.rollback ? 1 : 0;
   frames_[n++] = bp::pack_next(bp::spec(bp::MessageKind::gateway_supervision), 0, supervision_counter_, sv);
   return {frames_.data(), n};
 }

@@ -90,6 +90,7 @@ void InputImage::store(const proto::Decoded& d) noexcept {
       c.service_level = v[s::service_level] / 100.0;
       c.ato_target_mps2 = v[s::ato_target_decel];
       c.emergency_traction = v[s::emergency_traction] != 0;
+      c.traction_request = v[s::traction_request] != 0;
       break;
     }
     case bp::MessageKind::bogie_feedback: {
@@ -108,6 +109,7 @@ void InputImage::store(const proto::Decoded& d) noexcept {
       e.achieved_n = v[s::ed_force_achieved];
       e.available_n = v[s::ed_force_available];
       e.fault = v[s::ed_fault] != 0;
+      e.tractive_n = v[s::tractive_effort];
       break;
     }
     default: break;

@@ -33,7 +33,7 @@ RunResult run_lockstep(const Scenario& scenario, control::Mode mode, const confi
     }
   };
   Targets targets;
-  for (long step_in_period = 0; !train.stopped() && train.time_s() < scenario.time_limit_s; ++step_in_period) {
+  for (long step_in_period = 0; !train.finished() && train.time_s() < scenario.time_limit_s; ++step_in_period) {
     if (step_in_period == steps_per_period) step_in_period = 0;
     // The train's nodes send at the start of each period, the gateway at its
     // phase; what the wire has carried by now arrives first.
@@ -59,6 +59,9 @@ RunResult run_lockstep(const Scenario& scenario, control::Mode mode, const confi
   result.metrics = metrics.result(train);
   result.faults_raised = bus.faults_seen();
   result.bogies_failed = bus.bogies_failed_seen();
+  result.holding_brake = bus.holding_seen();
+  result.holding_at_end = bus.holding_now();
+  result.rollback = bus.rollback_seen();
   return result;
 }
 

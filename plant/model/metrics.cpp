@@ -38,7 +38,12 @@ double MetricsRecorder::jerk_limited(double previous, double target) const noexc
 
 void MetricsRecorder::sample(const TrainModel& train) noexcept {
   const double t = train.time_s();
-  if (train.stopped()) return;
+  if (train.has_stopped()) {
+    const double moved = train.position_m() - train.stop_position_m();
+    if (!train.traction_requested()) held_drift_m_ = std::max(held_drift_m_, std::abs(moved));
+    rolled_back_m_ = std::max(rolled_back_m_, -moved);
+    return;
+  }
   const double target = train.target_decel_mps2();
   jerk_limited_target_ = jerk_limited(jerk_limited_target_, target);
   const double diff = train.decel_mps2() - target;
@@ -64,11 +69,14 @@ Metrics MetricsRecorder::result(const TrainModel& train) const noexcept {
   m.max_inst_decel_diff_after_buildup = after_buildup_.signed_value;
   m.max_inst_decel_diff_jerk_limited = jerk_limited_after_buildup_.signed_value;
   m.valve_actions = train.valve_actions();
-  m.stop_distance_m = train.position_m();
-  m.stop_time_s = train.time_s();
+  m.stopped = train.has_stopped();
+  m.stop_distance_m = m.stopped ? train.stop_position_m() : train.position_m();
+  m.stop_time_s = m.stopped ? train.first_stop_s() : train.time_s();
   m.slide_time_s = slide_s_;
   m.wsp_dumps = train.wsp_dumps();
-  m.stopped = train.stopped();
+  m.held_drift_m = held_drift_m_;
+  m.rolled_back_m = rolled_back_m_;
+  m.end_speed_mps = train.speed_mps();
   m.stop_distance_error_m = m.stop_distance_m - ideal_stop_distance_m_;
   m.stop_distance_error_pct = ideal_stop_distance_m_ > 0 ? 100 * m.stop_distance_error_m / ideal_stop_distance_m_ : 0.0;
   return m;

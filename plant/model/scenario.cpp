@@ -55,7 +55,8 @@ std::vector<std::string> known_keys() {
                                 "train.reported_load", "train.initial_speed_kmh", "train.ed_enabled",
                                 "friction.constant", "friction.at_zero", "friction.per_kmh",
                                 "track.gradient_per_mille", "adhesion.mu", "command.mode", "command.level",
-                                "command.ato", "sensors.pressure_gain", "sensors.pressure_offset_kpa",
+                                "command.ato", "command.hold_s", "command.release_after_stop_s",
+                                "command.traction_after_stop_s", "command.traction_kn", "sensors.pressure_gain", "sensors.pressure_offset_kpa",
                                 "sensors.ed_feedback_gain", "sensors.seed", "bus.bitrate_kbps",
                                 "bus.gateway_phase_ms"};
   for (const auto& d : kDeviationKeys) {
@@ -117,6 +118,11 @@ Scenario parse_scenario(const toml::table& root, const std::string& file_name, c
   s.ato_steps = r.pairs("command.ato", 0, 0, 1.2);
   if (s.demand == control::Demand::ato && s.ato_steps.empty())
     r.fail(r.find("command.mode"), "command.ato", "ato mode needs [[time_s, decel], ...] steps");
+  s.hold_s = r.number("command.hold_s", 0, 0, 600);
+  s.release_after_stop_s = r.number("command.release_after_stop_s", s.release_after_stop_s, 0, 600);
+  s.traction_after_stop_s = r.number("command.traction_after_stop_s", s.traction_after_stop_s, 0, 600);
+  s.traction_n = 1e3 * r.number("command.traction_kn", 0, 0, 2000);
+  if (s.hold_s > 0 && s.time_limit_s < 200 + s.hold_s && !r.find("time_limit_s")) s.time_limit_s = 200 + s.hold_s;
   s.pressure_gain = r.number("sensors.pressure_gain", 1.0, 0.5, 1.5);
   s.pressure_offset_pa = r.number("sensors.pressure_offset_kpa", 0, -100, 100) * 1e3;
   s.ed_feedback_gain = r.number("sensors.ed_feedback_gain", 1.0, 0.5, 1.5);

@@ -32,7 +32,9 @@ std::span<const proto::Frame> TrainBus::frames(const TrainModel& model, bool bra
   {
     namespace s = bp::brake_command;
     std::array<double, s::count> v{};
-    v[s::brake_mode] = static_cast<double>(wire_mode(braking ? scenario_->demand : control::Demand::release));
+    const bool demand = braking && !model.demand_released();
+    v[s::brake_mode] = static_cast<double>(wire_mode(demand ? scenario_->demand : control::Demand::release));
+    v[s::traction_request] = model.traction_requested() ? 1 : 0;
     v[s::service_level] = 100 * scenario_->service_level;
     v[s::ato_target_decel] = braking ? model.target_decel_mps2() : 0.0;
     frames_[n++] = bp::pack_next(bp::spec(bp::MessageKind::brake_command), 0, command_counter_, v);
@@ -58,6 +60,7 @@ std::span<const proto::Frame> TrainBus::frames(const TrainModel& model, bool bra
     v[s::ed_force_achieved] = r.achieved_n;
     v[s::ed_force_available] = r.available_n;
     v[s::ed_fault] = r.fault ? 1 : 0;
+    v[s::tractive_effort] = r.tractive_n;
     frames_[n++] = bp::pack_next(bp::spec(bp::MessageKind::ed_feedback), c, ed_counters_[c], v);
   }
   return {frames_.data(), n};
@@ -81,7 +84,11 @@ void TrainBus::receive(const proto::Frame& frame, double now_s) noexcept {
     return;
   }
   if (d.message->kind == bp::MessageKind::gateway_supervision) {
-    bogies_failed_seen_ |= static_cast<std::uint16_t>(d.values[bp::gateway_supervision::failed_bogies]);
+    namespace s = bp::gateway_supervision;
+    bogies_failed_seen_ |= static_cast<std::uint16_t>(d.values[s::failed_bogies]);
+    holding_now_ = d.values[s::holding_brake] != 0;
+    holding_seen_ = holding_seen_ || holding_now_;
+    rollback_seen_ = rollback_seen_ || d.values[s::rollback] != 0;
     return;
   }
   if (d.message->kind != bp::MessageKind::car_target || d.instance >= train_->car_count) return;

@@ -49,6 +49,7 @@ TrainModel::TrainModel(const control::TrainConfig& train, const Scenario& scenar
     axle_rotating_mass_kg_[c] = car.mass_kg * car.rotating_mass_factor / kAxlesPerCar;
   }
   decel_per_force_ = 1 / mass_equivalent_kg_;
+  motor_cars_ = train_.motor_count();
   for (std::size_t b = 0; b < train_.bogie_count(); ++b) {
     cylinders_[b] = BrakeCylinder(true_.bogies[b].cylinder, kStep);
     preset_friction_[b] = friction(b);
@@ -166,7 +167,7 @@ void TrainModel::step(const Targets& targets) noexcept {
         axle.speed_mps = std::clamp(axle.speed_mps, 0.0, speed_);
         if (axle.speed_mps >= speed_ && demand <= peak) axle.sliding = false;
       }
-      if (!axle.sliding) axle.speed_mps = speed_;
+      if (!axle.sliding) axle.speed_mps = std::abs(speed_);  // the wheels turn either way; the tachos see no direction
       braking_force += transmitted;
       if (pulse_sensors_) tachos_[b * kAxlesPerBogie + k].advance(axle.speed_mps * dt, time_ + dt, dt);
 
@@ -181,20 +182,33 @@ void TrainModel::step(const Targets& targets) noexcept {
     }
   }
 
-  const double v_kmh = speed_ * 3.6;
+  const double v_kmh = std::abs(speed_) * 3.6;
   const double resistance = mass_static_kg_ * kGravity * (davis_.a + davis_.b * v_kmh + davis_.c * v_kmh * v_kmh) / 1000;
   const double slope = scenario_.gradient_per_mille(position_) / 1000;
-  const double gradient = mass_static_kg_ * kGravity * slope / std::sqrt(1 + slope * slope);  // sin(atan(slope))
-  if (speed_ > 0) {
-    decel_ = (braking_force + resistance + gradient) * decel_per_force_;
-    const double next = std::max(0.0, speed_ - decel_ * dt);
+  const double gradient = mass_static_kg_ * kGravity * slope / std::sqrt(1 + slope * slope);  // sin(atan(slope)), uphill +
+  // After the stop the TCMS may ask for traction: the motor cars' effort ramps up.
+  traction_n_ = traction_requested() ? std::min(scenario_.traction_n, traction_n_ + kTractionRampNps * dt) : 0.0;
+  // Brakes and running resistance oppose the motion, either way; standing,
+  // they hold the train as long as gravity and traction do not overcome them.
+  const double push = traction_n_ - gradient;
+  double accel = 0;
+  if (speed_ != 0) accel = (push - std::copysign(braking_force + resistance, speed_)) * decel_per_force_;
+  else if (std::abs(push) > braking_force + resistance) accel = (push - std::copysign(braking_force + resistance, push)) * decel_per_force_;
+  if (speed_ != 0 || accel != 0) {
+    decel_ = -accel;
+    double next = speed_ + accel * dt;
+    if (speed_ != 0 && (next > 0) != (speed_ > 0)) next = 0;  // it comes to rest within the step
     position_ += 0.5 * (speed_ + next) * dt;
     speed_ = next;
     if (speed_ == 0) decel_ = 0;
   }
   time_ += dt;
+  if (speed_ == 0 && std::isnan(first_stop_s_)) {
+    first_stop_s_ = time_;
+    stop_position_m_ = position_;
+  }
   if (time_ >= next_fault_s_) start_faults();
-  target_decel_ = demanded_decel_mps2(scenario_, train_, time_, speed_);
+  target_decel_ = demand_released() ? 0.0 : demanded_decel_mps2(scenario_, train_, time_, speed_);
   // A stopped train does not roll: the axles stop with it.
   if (speed_ == 0)
     for (auto& a : axles_) a.speed_mps = 0, a.sliding = false, a.wsp_dumping = false;
@@ -210,6 +224,16 @@ void TrainModel::step(const Targets& targets) noexcept {
     for (std::size_t b = 0; b < train_.bogie_count(); ++b) bogie_readings_[b].backup_active = backup;
   }
 }
+
+bool TrainModel::demand_released() const noexcept {
+  return has_stopped() && time_ >= first_stop_s_ + scenario_.release_after_stop_s;
+}
+
+bool TrainModel::traction_requested() const noexcept {
+  return has_stopped() && time_ >= first_stop_s_ + scenario_.traction_after_stop_s;
+}
+
+bool TrainModel::finished() const noexcept { return has_stopped() && time_ >= first_stop_s_ + scenario_.hold_s; }
 
 void TrainModel::update_sensors() noexcept {
   const auto& load = train_.load;
@@ -235,6 +259,7 @@ void TrainModel::update_sensors() noexcept {
     auto& r = ed_readings_[c];
     const auto& car = true_.cars[c];
     r.fault = car.motor && ed_tripped_[c];
+    r.tractive_n = car.motor && motor_cars_ > 0 ? traction_n_ / static_cast<double>(motor_cars_) : 0.0;
     r.achieved_n = car.motor ? std::max(0.0, ed_achieved_n_[c] * car.ed_feedback_gain + kEdNoiseN * noise_()) : 0.0;
     r.available_n = car.motor && scenario_.ed_enabled && !r.fault ? ed_physical_limit()(speed_) : 0.0;
     if (r.available_n > 0 && car.ed_available_noise_n > 0)

@@ -81,8 +81,8 @@ class PlantRun {
       // Late periods are caught up: the model's time stays the wall clock's.
       const auto targets = bus_.targets(now);
       if (!targets.fresh) ++stale_periods_;
-      for (std::uint64_t p = 0; p < tick.expirations && !model_.stopped(); ++p) {
-        for (long k = 0; k < steps_per_period_ && !model_.stopped(); ++k) {
+      for (std::uint64_t p = 0; p < tick.expirations && !model_.finished(); ++p) {
+        for (long k = 0; k < steps_per_period_ && !model_.finished(); ++k) {
           model_.step(targets);
           metrics_.sample(model_);
         }
@@ -90,13 +90,16 @@ class PlantRun {
       const auto& g = bus_.gateway();
       if (g.mode >= 0 && static_cast<std::size_t>(g.mode) < mode_periods_.size())
         ++mode_periods_[static_cast<std::size_t>(g.mode)];
-      if (keep_trace_ && !model_.stopped())
+      if (keep_trace_ && !model_.has_stopped())
         result_.trace.push_back({model_.time_s(), model_.speed_mps(), model_.decel_mps2(), model_.target_decel_mps2(),
                                  g.beta_hat, g.beta_hat_final});
-      if (model_.stopped() || model_.time_s() >= scenario_.time_limit_s) {
+      if (model_.finished() || model_.time_s() >= scenario_.time_limit_s) {
         result_.metrics = metrics_.result(model_);
         result_.faults_raised = bus_.faults_seen();
         result_.bogies_failed = bus_.bogies_failed_seen();
+        result_.holding_brake = bus_.holding_seen();
+        result_.holding_at_end = bus_.holding_now();
+        result_.rollback = bus_.rollback_seen();
         timer_.stop();
         done_();
         return;

@@ -54,7 +54,10 @@ nlohmann::json metrics_json(const std::string& scenario, const std::string& mode
           {"stop_time_s", m.stop_time_s},
           {"slide_time_s", m.slide_time_s},
           {"wsp_dumps", m.wsp_dumps},
-          {"stopped", m.stopped}};
+          {"stopped", m.stopped},
+          {"held_drift_m", m.held_drift_m},
+          {"rolled_back_m", m.rolled_back_m},
+          {"end_speed_mps", m.end_speed_mps}};
 }
 
 std::string metrics_line(const std::string& scenario, const std::string& mode, const Metrics& m) {
@@ -75,6 +78,9 @@ nlohmann::json run_json(const std::string& scenario, const std::string& mode, co
   for (const auto& bit : proto::kFaultBitNames)
     if (run.faults_raised & (1u << bit.value)) faults.push_back(bit.name);
   j["failed_bogies"] = run.bogies_failed;
+  j["holding_brake"] = run.holding_brake;
+  j["holding_at_end"] = run.holding_at_end;
+  j["rollback"] = run.rollback;
   return j;
 }
 
@@ -93,6 +99,9 @@ Metrics metrics_from_json(const nlohmann::json& j) {
   m.slide_time_s = j.value("slide_time_s", 0.0);
   m.wsp_dumps = j.value("wsp_dumps", 0u);
   m.stopped = j.value("stopped", false);
+  m.held_drift_m = j.value("held_drift_m", 0.0);
+  m.rolled_back_m = j.value("rolled_back_m", 0.0);
+  m.end_speed_mps = j.value("end_speed_mps", 0.0);
   return m;
 }
 

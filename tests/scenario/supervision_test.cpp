@@ -140,3 +140,52 @@ TEST(Supervision, ACutOutBogieAndALeakingCylinderAreFailedAndTheOthersTakeOver) 
     }
   }
 }
+
+// ---- the holding brake --------------------------------------------------------------
+
+namespace {
+
+// A crush-loaded train braking to a stop on 35 per mille uphill (gravity pulls
+// it back with 0.34 m/s^2), then the TCMS releases the brake demand.
+bpl::Scenario station(const std::string& after_stop) {
+  return bpl::parse_scenario("name = \"station\"\n[train]\nload = \"AW3\"\ninitial_speed_kmh = 30\n[track]\n"
+                             "gradient_per_mille = 35\n[command]\nmode = \"service\"\nrelease_after_stop_s = 2\n" +
+                                 after_stop,
+                             "station.toml");
+}
+
+}  // namespace
+
+TEST(HoldingBrake, AnAw3TrainOn35PerMilleIsHeldForAMinuteAfterTheReleaseWithoutTraction) {
+  for (auto mode : {bc::Mode::decel, bc::Mode::nominal}) {
+    const auto r = run(station("hold_s = 60\n"), mode);
+    ASSERT_TRUE(r.metrics.stopped);
+    EXPECT_TRUE(r.holding_brake);
+    EXPECT_TRUE(r.holding_at_end);       // a release without traction keeps holding
+    EXPECT_LT(r.metrics.held_drift_m, 0.001);
+    EXPECT_EQ(r.metrics.end_speed_mps, 0.0);
+    EXPECT_FALSE(r.rollback);
+  }
+}
+
+TEST(HoldingBrake, TractionThatCarriesTheTrainReleasesItAndItDepartsWithoutRollingBack) {
+  // 60 kN against the 31 kN gravity pulls back with: the traction units report it, the hold gives way.
+  const auto r = run(station("hold_s = 20\ntraction_after_stop_s = 5\ntraction_kn = 60\n"), bc::Mode::decel);
+  EXPECT_TRUE(r.holding_brake);
+  EXPECT_FALSE(r.holding_at_end);
+  EXPECT_LT(r.metrics.held_drift_m, 0.001);
+  EXPECT_LT(r.metrics.rolled_back_m, 0.01);
+  EXPECT_GT(r.metrics.end_speed_mps, 0.5);
+  EXPECT_FALSE(r.rollback);
+}
+
+TEST(HoldingBrake, AHoldTooWeakForTheGradientRollsBackIsReportedAndBrakedAtFullService) {
+  // A holding pressure of 5 % of full service cannot hold 0.34 m/s^2 of gravity.
+  brake::config::GatewayConfig weak;
+  weak.control.holding.pressure_fraction = 0.05;
+  const auto r = bpl::run_lockstep(station("hold_s = 30\n"), bc::Mode::decel, weak);
+  EXPECT_TRUE(r.rollback);
+  EXPECT_GT(r.metrics.rolled_back_m, 0.01);  // it did roll
+  EXPECT_LT(r.metrics.rolled_back_m, 0.5);   // full service stopped it within half a metre
+  EXPECT_EQ(r.metrics.end_speed_mps, 0.0);   // and holds it
+}

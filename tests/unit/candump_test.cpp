@@ -86,7 +86,7 @@ TEST(Candump, FormatIsCansendSyntaxAndParsesBack) {
 
 TEST(Candump, EncodedFrameDecodesBackFromALogLine) {
   const auto& m = bp::spec(bp::MessageKind::ed_feedback);
-  const std::array<double, 3> v{42.3e3, 80e3, 0};
+  const std::array<double, bp::ed_feedback::count> v{42.3e3, 80e3, 0, 0};
   bp::Frame f;
   ASSERT_TRUE(bp::pack(m, 1, 9, v, f).ok);
   std::string error;

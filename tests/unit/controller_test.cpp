@@ -408,3 +408,23 @@ TEST(Controller, StepAllocatesNothingAndIsDeterministic) {
   }
   EXPECT_EQ(brake::runtime::heap_allocations.load() - before, 0);
 }
+
+// Without a speed the train is not known to stand: a first period before any
+// feedback must not put the holding brake on a train that may be running.
+TEST(Controller, TheHoldingBrakeWaitsForASpeedAndHoldsOnlyBelowItsSpeed) {
+  PointMassLoop loop;
+  bc::Controller controller(loop.config);
+  bc::Inputs blind;
+  blind.command = loop.command;
+  EXPECT_FALSE(controller.step(blind).status.holding_brake);
+  EXPECT_FALSE(controller.step(loop.inputs()).status.holding_brake);  // 80 km/h
+  while (loop.speed > 0) loop.advance(controller.step(loop.inputs()));
+  for (int k = 0; k < 10; ++k) loop.advance(controller.step(loop.inputs()));
+  const auto& held = controller.outputs();
+  EXPECT_TRUE(held.status.holding_brake);
+  // Released: every bogie keeps its holding pressure.
+  loop.command.demand = bc::Demand::release;
+  for (int k = 0; k < 200; ++k) loop.advance(controller.step(loop.inputs()));
+  for (std::size_t b = 0; b < 4; ++b) EXPECT_GT(controller.outputs().target_pressure_pa[b], 150e3) << b;
+  EXPECT_TRUE(controller.outputs().status.holding_brake);
+}

@@ -82,6 +82,11 @@ cylinder_tau_s = 0.51
 load_margin = 0.26
 load_time_s = 3.1
 load_limit_margin = 0.11
+[holding]
+speed_kmh = 0.6
+pressure_fraction = 0.65
+release_time_s = 3.5
+rollback_kmh = 0.2
 )", "gw.toml");
   const auto& k = g.control.control;
   const std::pair<double, double> control[] = {
@@ -106,6 +111,11 @@ load_limit_margin = 0.11
       {v.load_time_s, 3.1},        {v.load_limit_margin, 0.11}};
   for (std::size_t i = 0; i < std::size(supervision); ++i)
     EXPECT_NEAR(supervision[i].first, supervision[i].second, 1e-9) << "[supervision] key #" << i + 1;
+  const auto& h = g.control.holding;
+  EXPECT_NEAR(h.speed_mps, 0.6 / 3.6, 1e-12);
+  EXPECT_EQ(h.pressure_fraction, 0.65);
+  EXPECT_EQ(h.release_time_s, 3.5);
+  EXPECT_NEAR(h.rollback_mps, 0.2 / 3.6, 1e-12);
 }
 
 TEST(GatewayConfig, AnEmptyFileIsThePaperTrain) {

@@ -93,7 +93,7 @@ struct MessageSpec {
 
 // ---- signal indices, in catalogue order --------------------------------------
 namespace brake_command {
-enum Signal : std::size_t { brake_mode, service_level, ato_target_decel, emergency_traction, count };
+enum Signal : std::size_t { brake_mode, service_level, ato_target_decel, emergency_traction, traction_request, count };
 }
 namespace bogie_feedback {
 enum Signal : std::size_t {
@@ -101,7 +101,7 @@ enum Signal : std::size_t {
 };
 }
 namespace ed_feedback {
-enum Signal : std::size_t { ed_force_achieved, ed_force_available, ed_fault, count };
+enum Signal : std::size_t { ed_force_achieved, ed_force_available, ed_fault, tractive_effort, count };
 }
 namespace car_target {
 enum Signal : std::size_t { bogie1_target_pressure, bogie2_target_pressure, ed_force_request, emergency, count };
@@ -117,7 +117,7 @@ enum Signal : std::size_t {
 };
 }
 namespace gateway_supervision {
-enum Signal : std::size_t { failed_bogies, decel_error, load_ratio, count };
+enum Signal : std::size_t { failed_bogies, decel_error, load_ratio, holding_brake, rollback, count };
 }
 
 // Values of BrakeCommand.brake_mode.
@@ -162,6 +162,7 @@ inline constexpr std::array<SignalSpec, brake_command::count> kBrakeCommandSigna
     {"service_level", 15, 7, 1, 0, 0, 100, "%", "Service brake level in percent of full service (Table 1 curve)"},
     {"ato_target_decel", 22, 11, 0.001, 0, 0, 2.0, "m/s^2", "ATO target deceleration magnitude, used when brake_mode = ato"},
     {"emergency_traction", 33, 1, 1, 0, 0, 1, "", "Emergency traction active (hardwired mode, no deceleration control)"},
+    {"traction_request", 34, 1, 1, 0, 0, 1, "", "The driver or ATO asks for traction: the holding brake may release"},
 }};
 
 inline constexpr std::array<SignalSpec, bogie_feedback::count> kBogieFeedbackSignals{{
@@ -178,6 +179,7 @@ inline constexpr std::array<SignalSpec, ed_feedback::count> kEdFeedbackSignals{{
     {"ed_force_achieved", 12, 12, 100, 0, 0, 400e3, "N", "Electro-dynamic brake force achieved by the car"},
     {"ed_force_available", 24, 12, 100, 0, 0, 400e3, "N", "Electro-dynamic brake force the car can give now"},
     {"ed_fault", 36, 1, 1, 0, 0, 1, "", "Traction unit reports its ED brake unavailable"},
+    {"tractive_effort", 37, 12, 100, 0, 0, 400e3, "N", "Tractive effort the car's traction unit applies"},
 }};
 
 inline constexpr std::array<SignalSpec, car_target::count> kCarTargetSignals{{
@@ -210,6 +212,8 @@ inline constexpr std::array<SignalSpec, gateway_supervision::count> kGatewaySupe
     {"failed_bogies", 12, 16, 1, 0, 0, 65535, "", "Bit b: bogie b (BogieFeedback 0x200 + b) does not follow its target; failed until the next release"},
     {"decel_error", 28, 12, 0.001, -2.048, -2.048, 2.047, "m/s^2", "Measured minus target deceleration, as supervision last judged it"},
     {"load_ratio", 40, 9, 0.01, 0, 0, 5.11, "", "Mass the closed loop brakes as over the load reading's (above 1: heavier or weaker pads)"},
+    {"holding_brake", 49, 1, 1, 0, 0, 1, "", "Holding brake applied at standstill"},
+    {"rollback", 50, 1, 1, 0, 0, 1, "", "The train moved while held: full-service braking until traction is requested"},
 }};
 
 inline constexpr std::array<MessageSpec, kMessageKinds> kCatalogue{{

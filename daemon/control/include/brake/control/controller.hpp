@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "brake/control/beta_estimator.hpp"
+#include "brake/control/holding_brake.hpp"
 #include "brake/control/reference_speed.hpp"
 #include "brake/control/supervision.hpp"
 #include "brake/control/train_config.hpp"
@@ -20,6 +21,7 @@ struct CommandInput {
   double service_level = 0;  // 0..1 of full service
   double ato_target_mps2 = 0;
   bool emergency_traction = false;
+  bool traction_request = false;  // the driver asks for traction: the holding brake may release
   bool valid = false;        // false: stale or never received -> full-service braking
 };
 
@@ -39,6 +41,7 @@ struct EdInput {
   double available_n = 0;
   bool fault = false;
   bool valid = false;
+  double tractive_n = 0;  // tractive effort applied
 };
 
 struct Inputs {
@@ -78,6 +81,8 @@ struct Status {
   double load_ratio = 1;            // the mass the loop brakes as over the load reading's
   double defended_mass_kg = 0;      // the static mass the adhesion limits are drawn for
   std::uint16_t failed_bogies = 0;  // bit b: bogie b failed until the next release
+  bool holding_brake = false;       // held at standstill (holding_brake.hpp)
+  bool rollback = false;            // moved while held: full-service braking until traction is requested
   Faults faults;
 };
 
@@ -105,6 +110,7 @@ class Controller {
   Masses masses(const Inputs& in, Faults& faults) const noexcept;
   double commanded_decel(const CommandInput& cmd, double speed) const noexcept;
   void supervise(const Inputs& in, bool braking, bool watched, double load_ratio) noexcept;
+  void hold(const Inputs& in, bool braking, double speed, bool speed_ok, const Masses& m) noexcept;
   double nominal_force(const Inputs& in, bool& pressures_ok, bool& ed_ok) const noexcept;
   double disturbance_correction(bool braking, bool usable, bool sliding, double speed,
                                 double nominal_decel) noexcept;
@@ -121,6 +127,9 @@ class Controller {
   DecelSupervision decel_supervision_;
   BogieSupervision bogie_supervision_;
   LoadPlausibility load_plausibility_;
+  HoldingBrake holding_;
+  double holding_beta_ = 0;  // beta_hat last seen while moving: the gradient the holding brake holds against
+  std::array<double, kMaxBogies> hold_floor_pa_{};  // no target below this while held
   std::array<double, kMaxBogies> pmax_force_n_{};  // what each bogie gives at p_max, by the preset
   double since_initiation_s_ = 0;
   bool estimating_ = false;

@@ -112,10 +112,19 @@ struct SupervisionConfig {
   double load_limit_margin = 0.1;    // the mass the limits defend: at most AW3 plus this
 };
 
+// The holding brake at standstill (holding_brake.hpp).
+struct HoldingConfig {
+  double speed_mps = 0.5 / 3.6;       // held below this speed with a brake demand
+  double pressure_fraction = 0.7;     // of the bogie's full-service pressure at its load reading
+  double release_time_s = 3.0;        // after traction is requested, at the latest (no effort reported)
+  double rollback_mps = 0.1 / 3.6;    // moving faster than this while held is rolling back
+};
+
 struct Config {
   TrainConfig train;
   ControlConfig control;
   SupervisionConfig supervision;
+  HoldingConfig holding;
 };
 
 // The paper's test train: 1 motor car + 1 trailer, Table 1 curves, preset

@@ -31,6 +31,11 @@ struct Metrics {
   double slide_time_s = 0;
   std::uint32_t wsp_dumps = 0;
   bool stopped = false;
+  // The hold phase after the stop (command.hold_s): how far the train moved
+  // before traction was asked for, how far it rolled back at worst, its speed at the end.
+  double held_drift_m = 0;
+  double rolled_back_m = 0;
+  double end_speed_mps = 0;
 };
 
 class MetricsRecorder {
@@ -61,6 +66,7 @@ class MetricsRecorder {
   double jerk_limited_target_ = 0;  // of the real train's speed
   double ideal_stop_distance_m_;
   double slide_s_ = 0;
+  double held_drift_m_ = 0, rolled_back_m_ = 0;
 };
 
 }  // namespace brake::plant

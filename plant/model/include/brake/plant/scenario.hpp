@@ -4,6 +4,7 @@
 // (plant/scenarios/*.toml, schema in plant/scenarios/README.md).
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -61,6 +62,15 @@ struct Scenario {
   Deviations variation;
 
   double time_limit_s = 200;
+
+  // After the stop: how long the run goes on (0: it ends at standstill), when
+  // the TCMS releases the brake demand and when it asks for traction (both
+  // after the stop, never when absent), and the tractive effort then (N, the
+  // whole train, reached at 100 kN/s).
+  double hold_s = 0;
+  double release_after_stop_s = std::numeric_limits<double>::infinity();
+  double traction_after_stop_s = std::numeric_limits<double>::infinity();
+  double traction_n = 0;
 
   // The bus in lockstep: 0 is ideal (vcan: every frame arrives as it is
   // sent); else frames take their wire time at this bitrate, in arbitration

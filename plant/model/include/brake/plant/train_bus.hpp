@@ -44,6 +44,10 @@ class TrainBus {
   // Every GatewayHealth fault bit and every GatewaySupervision failed bogie seen so far, or-ed.
   std::uint16_t faults_seen() const noexcept { return faults_seen_; }
   std::uint16_t bogies_failed_seen() const noexcept { return bogies_failed_seen_; }
+  // GatewaySupervision: the holding brake applied, a roll-back reported; the holding state of the last frame.
+  bool rollback_seen() const noexcept { return rollback_seen_; }
+  bool holding_seen() const noexcept { return holding_seen_; }
+  bool holding_now() const noexcept { return holding_now_; }
 
  private:
   const control::TrainConfig* train_;
@@ -58,6 +62,7 @@ class TrainBus {
   std::uint64_t over_limit_ = 0;
   GatewayView gateway_;
   std::uint16_t faults_seen_ = 0, bogies_failed_seen_ = 0;
+  bool rollback_seen_ = false, holding_seen_ = false, holding_now_ = false;
   std::array<proto::Frame, kMaxFrames> frames_{};
 };
 

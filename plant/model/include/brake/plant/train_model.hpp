@@ -9,6 +9,8 @@
 // know only the configured train, as the EBCU does.
 // Pure: a fixed step, a seeded generator, no clock.
 #include <array>
+#include <cmath>
+#include <limits>
 
 #include "brake/control/train_config.hpp"
 #include "brake/plant/brake_cylinder.hpp"
@@ -41,6 +43,7 @@ struct EdReadings {
   double achieved_n = 0;
   double available_n = 0;
   bool fault = false;
+  double tractive_n = 0;
 };
 
 struct Davis {  // running resistance in N per kN of weight, v in km/h (see README)
@@ -66,7 +69,16 @@ class TrainModel {
   double speed_mps() const noexcept { return speed_; }
   double position_m() const noexcept { return position_; }
   double decel_mps2() const noexcept { return decel_; }  // true -dv/dt
-  bool stopped() const noexcept { return speed_ <= 0; }
+  bool stopped() const noexcept { return speed_ == 0; }
+  // The first standstill has come (the brake run is over); the run itself is
+  // over once the scenario's hold phase after it is (command.hold_s).
+  bool has_stopped() const noexcept { return !std::isnan(first_stop_s_); }
+  bool finished() const noexcept;
+  double stop_position_m() const noexcept { return stop_position_m_; }
+  double first_stop_s() const noexcept { return first_stop_s_; }
+  // What the TCMS does after the stop (scenario command.*_after_stop_s).
+  bool demand_released() const noexcept;
+  bool traction_requested() const noexcept;
   bool any_sliding() const noexcept { return any_sliding_; }
   std::uint32_t valve_actions() const noexcept;
   std::uint32_t wsp_dumps() const noexcept { return wsp_dumps_; }
@@ -113,6 +125,11 @@ class TrainModel {
   GaussianNoise noise_;
   int steps_since_sample_ = 0;
   double ed_lag_gain_;  // 1 - exp(-kStep / tau) of the traction unit's response
+  static constexpr double kTractionRampNps = 100e3;
+  double traction_n_ = 0;  // the train's tractive effort now
+  std::size_t motor_cars_ = 0;
+  double first_stop_s_ = std::numeric_limits<double>::quiet_NaN();
+  double stop_position_m_ = 0;
   double time_ = 0, speed_ = 0, position_ = 0, decel_ = 0;
   double target_decel_ = 0;  // demanded_decel_mps2() at time_ and speed_, once per step
   bool any_sliding_ = false;
