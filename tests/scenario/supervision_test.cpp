@@ -124,7 +124,9 @@ TEST(Supervision, DecelModeRaisesNoShortfallOrExcessOnThePapersRowsNominalRaises
 
 // A bogie cut out from the start, a cylinder that starts leaking mid-brake:
 // the gateway fails the bogie, the others take its share, and the train stops
-// within 5 % of where it stops unfaulted (the adhesion allows it here).
+// within 5 % of where it stops unfaulted. From 140 km/h full service asks
+// 0.92 to 1.175 m/s^2: three of four bogies carry that within the design
+// adhesion of 0.16 down to about 95 km/h, and below it fall some 8 % short.
 TEST(Supervision, ACutOutBogieAndALeakingCylinderAreFailedAndTheOthersTakeOver) {
   const auto base = bpl::find_scenario("table2-full-service-pneumatic", kScenarios);
   const double unfaulted = run(base, bc::Mode::decel).metrics.stop_distance_m;

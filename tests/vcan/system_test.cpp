@@ -4,6 +4,7 @@
 #include <sys/socket.h>
 #include <sys/un.h>
 
+#include <algorithm>
 #include <regex>
 
 #include "system_fixture.hpp"
@@ -60,6 +61,13 @@ TEST_P(ClosedLoop, Friction05AgreesWithBrakeSimAndTheWholeCandumpDecodesWithoutE
   EXPECT_NEAR(can["stop_distance_m"].get<double>(), lockstep["stop_distance_m"].get<double>(),
               0.02 * lockstep["stop_distance_m"].get<double>());
   EXPECT_NEAR(can["avg_decel_diff"].get<double>(), lockstep["avg_decel_diff"].get<double>(), 0.03);
+  // Supervision over the bus: nominal's open-loop error (+0.4 m/s^2) is an
+  // excess the TCMS hears of; decel, inside the envelope, raises nothing.
+  const auto& faults = can["faults"];
+  auto raised = [&](const char* fault) { return std::find(faults.begin(), faults.end(), fault) != faults.end(); };
+  EXPECT_EQ(raised("decel_excess"), mode == "nominal") << faults.dump();
+  EXPECT_FALSE(raised("decel_shortfall")) << faults.dump();
+  EXPECT_FALSE(raised("bogie_fault")) << faults.dump();
 
   Process decode({BRAKECTL, "decode", "--strict", tmp("candump-" + mode + ".out")}, tmp("decode-" + mode));
   EXPECT_EQ(decode.wait(), 0) << decode.err();
@@ -182,6 +190,36 @@ TEST_F(System, EightCarAllMotorTrainOnA1MbitBusClosesTheLoopAndAgreesWithBrakeSi
   EXPECT_NEAR(can["stop_distance_m"].get<double>(), lockstep["stop_distance_m"].get<double>(),
               0.02 * lockstep["stop_distance_m"].get<double>());
   EXPECT_NEAR(can["avg_decel_diff"].get<double>(), lockstep["avg_decel_diff"].get<double>(), 0.03);
+}
+
+// A bogie cut out from the start, on the bus: the gateway fails it in its
+// GatewaySupervision frames, the others take its share, and the train stops
+// within 5 % of where it stops unfaulted. At 80 % of full service, where the
+// three other bogies can take it within the design adhesion of 0.16 (at
+// full service near 1.175 m/s^2 they cannot: 3 bogies would need 0.17).
+TEST_F(System, ACutOutBogieIsFailedOnTheBusAndTheOthersTakeOver) {
+  const auto scenario = tmp("cut-out-60kmh.toml");
+  std::ofstream(scenario) << "name = \"cut-out-60kmh\"\n[train]\nload = \"AW3\"\ninitial_speed_kmh = 60\n"
+                             "[command]\nmode = \"service\"\nlevel = 80\n[actual]\ncut_out_at_s = { 2 = 0 }\n";
+  const auto unfaulted = tmp("unfaulted-60kmh.toml");
+  std::ofstream(unfaulted) << "name = \"unfaulted-60kmh\"\n[train]\nload = \"AW3\"\ninitial_speed_kmh = 60\n"
+                              "[command]\nmode = \"service\"\nlevel = 80\n";
+  auto gw = gatewayd("decel", "gatewayd-cut-out");
+  std::this_thread::sleep_for(500ms);
+  auto train = plant(scenario, "plant-cut-out");
+  ASSERT_EQ(train.wait(), 0) << train.err();
+  gw.signal(SIGTERM);
+  EXPECT_EQ(gw.wait(5s), 0) << gw.err();
+  const auto can = last_json_line(train.out());
+  const auto& faults = can["faults"];
+  EXPECT_NE(std::find(faults.begin(), faults.end(), "bogie_fault"), faults.end()) << can.dump();
+  EXPECT_EQ(can["failed_bogies"], 2) << "bogie 2 (BogieFeedback 0x201), bit 1";
+  EXPECT_NE(gw.err().find("bogie 2 (car 1 bogie 2, BogieFeedback 0x201) does not follow its target"), std::string::npos)
+      << gw.err();
+  Process sim({BRAKE_SIM, "--scenario", unfaulted, "--mode", "decel", "--json"}, tmp("sim-unfaulted"));
+  ASSERT_EQ(sim.wait(), 0) << sim.err();
+  const double expected = last_json_line(sim.out())["stop_distance_m"].get<double>();
+  EXPECT_NEAR(can["stop_distance_m"].get<double>(), expected, 0.05 * expected);
 }
 
 // ---- faults -------------------------------------------------------------------------
