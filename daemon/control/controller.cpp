@@ -301,10 +301,18 @@ void Controller::blend(const Inputs& in, double target_force, const Masses& m, d
   }
   if (remaining > 1e-6) faults.output_limited = true;
 
+  // While ED brakes, the cylinders wait at the return spring's pressure, where
+  // they give no force yet: the little EP that ED's noise leaves over then
+  // moves the target a few kPa inside the bogie unit's hold band instead of
+  // between 0 and the spring pressure at every period (valve wear: an ATO
+  // stop took 1,170 valve actions, a service stop 200).
+  const bool prefill = target_force > 0 && !emergency && capability_total > 0;
+  const double spring_pa = t.brake.spring_force_n / t.brake.cylinder_area_m2;
   for (std::size_t b = 0; b < kMaxBogies; ++b) {
     double pressure = 0;
     if (b < bogies) {
       pressure = bogie_pressure_pa(t.brake, bogie_friction(b), force[b]);
+      if (prefill) pressure = std::max(pressure, spring_pa);
       if (!std::isfinite(pressure)) {
         pressure = fallback_pressure_pa_[b];
         faults.output_limited = true;

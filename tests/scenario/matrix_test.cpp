@@ -119,3 +119,16 @@ TEST(Matrix, EveryRowIsItsScenariosOwnRunsOnOneThreadAndOnFour) {
     }
   }
 }
+
+// ATO's targets are often covered by ED alone; the EP share left over is ED's
+// feedback noise, and with empty cylinders it toggled the targets between 0 and
+// the return spring's pressure every period: 1,170 valve actions for ato-1
+// against some 200 for a service stop. With the cylinders waiting at the
+// spring's pressure while ED brakes, an ATO stop costs what a service stop does, in every mode.
+TEST(Ato, AStationStopWearsTheValvesNoMoreThanAServiceStopInEveryMode) {
+  for (const char* name : {"ato-1", "ato-2"})
+    for (auto mode : {bc::Mode::nominal, bc::Mode::decel, bc::Mode::pi}) {
+      const auto m = run(name, mode);
+      EXPECT_LT(m.valve_actions, 300u) << name << " mode " << static_cast<int>(mode);
+    }
+}
