@@ -229,7 +229,8 @@ TEST_F(System, PlantLostDaemonReportsStaleInputsWithinThreePeriodsAndKeepsBrakin
   auto [gw, train] = start_braking("plant-lost", 6s);
   train.signal(SIGKILL);
   train.wait(2s);
-  std::this_thread::sleep_for(500ms);
+  // Past control.ride_through_s (0.5 s), after which decel gives way to degraded nominal.
+  std::this_thread::sleep_for(1200ms);
   const auto frames = bus.frames();
 
   double last_input = 0;
