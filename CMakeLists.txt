@@ -14,6 +14,7 @@ include(GNUInstallDirs)
 include(CTest)
 
 find_package(Boost 1.74 REQUIRED)            # Asio is header-only
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # the adaptive mode's Kalman filter, fixed-size
 find_package(spdlog REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)

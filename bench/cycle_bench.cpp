@@ -129,8 +129,8 @@ void paper_matrix(benchmark::State& state, unsigned threads) {
   double simulated_s = 0, runs = 0;
   for (auto _ : state) {
     for (const auto& row : bpl::run_matrix(scenarios, config, false, threads))
-      simulated_s += row.decel.metrics.stop_time_s + row.nominal.metrics.stop_time_s;
-    runs += 2.0 * static_cast<double>(scenarios.size());
+      simulated_s += row.decel.metrics.stop_time_s + row.nominal.metrics.stop_time_s + row.adaptive.metrics.stop_time_s;
+    runs += static_cast<double>(bpl::kMatrixModes * scenarios.size());
   }
   state.counters["simulated_s_per_s"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
   state.counters["runs_per_s"] = benchmark::Counter(runs, benchmark::Counter::kIsRate);
@@ -158,7 +158,7 @@ void campaign(benchmark::State& state, const std::string& text, unsigned threads
 void BM_PaperMatrixAsCampaignOneThread(benchmark::State& state) {
   std::string names;
   for (const auto name : bpl::kPaperMatrix) names += (names.empty() ? "\"" : ", \"") + std::string(name) + "\"";
-  campaign(state, "name = \"matrix\"\nscenarios = [" + names + "]\nmodes = [\"decel\", \"nominal\"]\n", 1);
+  campaign(state, "name = \"matrix\"\nscenarios = [" + names + "]\nmodes = [\"decel\", \"nominal\", \"adaptive\"]\n", 1);
 }
 
 // 10,000 stops from 140 km/h on every core: 5,000 trains of the fleet, both modes.

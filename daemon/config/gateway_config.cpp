@@ -24,6 +24,16 @@ constexpr NumberKey<control::ControlConfig> kControlNumbers[] = {
     {"control.slide_slip_mps", &control::ControlConfig::slide_slip_mps},
     {"control.slide_slip_ratio", &control::ControlConfig::slide_slip_ratio},
     {"control.ride_through_s", &control::ControlConfig::ride_through_s},
+    {"control.adaptive_lambda_per_s", &control::ControlConfig::adaptive_lambda_per_s},
+    {"control.adaptive_min_delay_s", &control::ControlConfig::adaptive_min_delay_s},
+    {"control.adaptive_settled_sd_mps2", &control::ControlConfig::adaptive_settled_sd_mps2},
+    {"control.adaptive_dead_zone_mps2", &control::ControlConfig::adaptive_dead_zone_mps2},
+    {"control.adaptive_inner_dead_zone_mps2", &control::ControlConfig::adaptive_inner_dead_zone_mps2},
+    {"control.adaptive_inner_time_s", &control::ControlConfig::adaptive_inner_time_s},
+    {"control.adaptive_rate_mps3", &control::ControlConfig::adaptive_rate_mps3},
+    {"control.adaptive_ed_lag_s", &control::ControlConfig::adaptive_ed_lag_s},
+    {"control.adaptive_trim_limit_mps2", &control::ControlConfig::adaptive_trim_limit_mps2},
+    {"control.adaptive_trim_time_s", &control::ControlConfig::adaptive_trim_time_s},
     {"control.pi_kp", &control::ControlConfig::pi_kp},
     {"control.pi_ki", &control::ControlConfig::pi_ki},
     {"control.pi_limit_mps2", &control::ControlConfig::pi_limit_mps2},
@@ -108,8 +118,11 @@ GatewayConfig parse_gateway_config(std::string_view toml_text, const std::string
   g.realtime.lock_memory = r.boolean("realtime.lock_memory", g.realtime.lock_memory);
 
   auto& k = g.control.control;
-  constexpr control::Mode kModes[] = {control::Mode::nominal, control::Mode::decel, control::Mode::pi};
-  k.mode = kModes[r.choice("control.mode", 1, {"nominal", "decel", "pi"})];
+  if (r.find("control.mode")) {
+    const auto mode = control::mode_from_name(r.text("control.mode", ""));
+    if (!mode) r.fail("control.mode", "expected " + control::mode_list());
+    k.mode = *mode;
+  }
   k.period_s = static_cast<double>(r.integer("control.period_ms", 10, 1, 100)) * 1e-3;
   auto timeout = [&](const char* key, double fallback_s) {
     const double s = static_cast<double>(r.integer(key, std::lround(fallback_s * 1e3), 1, 10000)) * 1e-3;

@@ -23,7 +23,8 @@ Controller::Controller(const Config& config)
       decel_supervision_(config.supervision, config.control.period_s),
       bogie_supervision_(config.supervision, config.control.period_s),
       load_plausibility_(config.supervision, config.control.period_s),
-      holding_(config.holding, config.control.period_s) {
+      holding_(config.holding, config.control.period_s),
+      adaptive_(GainDisturbanceConfig{.lambda_per_s = config.control.adaptive_lambda_per_s}, config.control.period_s) {
   const auto errors = validate(config);
   if (!errors.empty()) throw std::invalid_argument("invalid configuration: " + errors.front());
   // Where a computed pressure is not finite, the bogie gets its AW3 full-service pressure.
@@ -75,6 +76,14 @@ double Controller::commanded_decel(const CommandInput& cmd, double speed) const 
     case Demand::ato: return std::clamp(finite_or(cmd.ato_target_mps2, 0.0), 0.0, t.fast_decel_mps2);
   }
   return 0;
+}
+
+double Controller::ed_achieved_total(const Inputs& in) const noexcept {
+  double total = 0;
+  for (std::size_t c = 0; c < config_.train.car_count; ++c)
+    if (config_.train.cars[c].motor && in.ed[c].valid && std::isfinite(in.ed[c].achieved_n))
+      total += std::max(0.0, in.ed[c].achieved_n);
+  return total;
 }
 
 double Controller::nominal_force(const Inputs& in, bool& pressures_ok, bool& ed_ok) const noexcept {
@@ -153,6 +162,83 @@ double Controller::disturbance_correction(bool braking, bool usable, bool slidin
   const double step = k.beta_rate_mps3 > 0 ? k.beta_rate_mps3 * dt_ : k.beta_limit_mps2 * 2;
   applied_beta_ = std::clamp(beta_final_, applied_beta_ - step, applied_beta_ + step);
   return applied_beta_;
+}
+
+// The adaptive mode: the force that gives the target by a = k u + d, the
+// estimate's gain and disturbance (gain_disturbance_estimator.hpp). The
+// paper's rules stay: nothing without a command or in emergency, no added
+// force while an axle slides, bounded, a dead zone against valve wear, and
+// the same ride-through. It switches on once the command it gives is
+// certain (the build-up excites k and d apart) rather than after a fixed 4 s.
+double Controller::adaptive_correction(bool braking, bool usable, bool sliding, double speed, double nominal_decel,
+                                       double span_s) noexcept {
+  const auto& k = config_.control;
+  if (!braking) {
+    adaptive_running_ = adaptive_on_ = adaptive_slid_ = false;
+    adaptive_final_ = adaptive_applied_ = 0;
+    adaptive_slide_cap_ = k.beta_limit_mps2;
+    adaptive_held_ = {};
+    adaptive_trim_ = 0;
+    return 0;
+  }
+  if (!usable) {
+    if (gap_s_ <= k.ride_through_s) return adaptive_applied_;
+    adaptive_running_ = adaptive_on_ = false;
+    adaptive_final_ = adaptive_applied_ = adaptive_trim_ = 0;
+    return 0;
+  }
+  if (!adaptive_running_) {
+    adaptive_.reset(speed, nominal_decel);
+    adaptive_running_ = true;
+    adaptive_time_s_ = 0;
+  } else {
+    // In a slide the force at the rail is the rail's, not the cylinders': nothing to learn.
+    adaptive_.update(speed, nominal_decel, span_s, !sliding);
+    adaptive_time_s_ += span_s;
+  }
+  if (!adaptive_on_ && (adaptive_time_s_ < k.adaptive_min_delay_s ||
+                        adaptive_.command_sd(target_decel_) > k.adaptive_settled_sd_mps2))
+    return 0;
+  const double target = adaptive_target_;
+  const GainDisturbance now = adaptive_.bounded(0.5, 2.0, k.beta_limit_mps2);
+  // The dead zone is on the estimate, not on the correction: the correction
+  // follows the target by the held k and d (the target moves the cylinders
+  // anyway). The held estimate moves when the new one asks for less force by
+  // the dead zone, or for less by the inner band for a while (a residual that
+  // stays); for more force by the inner band at once: within the dead zone
+  // the train may brake a little too hard, never too little.
+  const double more = now.nominal_for(target) - adaptive_held_.nominal_for(target);
+  adaptive_drift_s_ = -more > k.adaptive_inner_dead_zone_mps2 ? adaptive_drift_s_ + dt_ : 0.0;
+  const bool moves = more > k.adaptive_inner_dead_zone_mps2 || -more > k.adaptive_dead_zone_mps2 ||
+                     adaptive_drift_s_ >= k.adaptive_inner_time_s;
+  if (!adaptive_on_ || (!sliding && moves)) {
+    adaptive_held_ = now;
+    adaptive_drift_s_ = 0;
+  }
+  // What the train does short of the target that the estimate does not
+  // explain: the cylinders delivering less than sent, the lags. Integrated
+  // slowly, bounded, and never while an axle slides.
+  if (!sliding) {
+    const double unexplained = target_decel_ - (now.gain * nominal_decel + now.disturbance_mps2);
+    adaptive_trim_ = std::clamp(adaptive_trim_ + unexplained * dt_ / k.adaptive_trim_time_s,
+                                -k.adaptive_trim_limit_mps2, k.adaptive_trim_limit_mps2);
+  }
+  adaptive_on_ = true;
+  double raw = std::clamp(adaptive_held_.nominal_for(target) - target + adaptive_trim_, -k.beta_limit_mps2,
+                          k.beta_limit_mps2);
+  // As decel's hold rule: no more force into a slide, and no less than before
+  // it. And once the rail has slid in this application it is known to be
+  // poor: the correction may not add force beyond what it was then.
+  if (sliding) {
+    raw = adaptive_final_;
+    adaptive_slid_ = true;
+    adaptive_slide_cap_ = std::min(adaptive_slide_cap_, adaptive_final_);
+  }
+  if (adaptive_slid_) raw = std::min(raw, adaptive_slide_cap_);
+  adaptive_final_ = raw;
+  const double step = k.adaptive_rate_mps3 * dt_;
+  adaptive_applied_ = std::clamp(adaptive_final_, adaptive_applied_ - step, adaptive_applied_ + step);
+  return adaptive_applied_;
 }
 
 // The classic alternative: PI on the deceleration error, integrating only
@@ -241,10 +327,29 @@ void Controller::blend(const Inputs& in, double target_force, const Masses& m, d
     capability[c] = std::max(0.0, std::min(t.ed_capability_per_motor_car(speed), finite_or(ed.available_n, 0.0)));
     capability_total += capability[c];
   }
-  const double ed_total = std::min(target_force, capability_total);
+  double ed_total = std::min(target_force, capability_total);
+  double ep_total = std::max(0.0, target_force - (emergency ? 0.0 : achieved_total));
+  if (config_.control.mode == Mode::adaptive && !emergency && capability_total > 0) {
+    // The hand-over planned ahead by the cylinders' dead time and lag: EP is
+    // asked now for what ED will not give at the speed the train reaches by
+    // the time EP arrives, and ED fills what EP has achieved meanwhile: the
+    // lower of the measured pressure and the cylinder's model of what was
+    // sent, so that a transducer reading high cannot hold ED back.
+    const double ahead_s = config_.supervision.cylinder_dead_time_s + config_.supervision.cylinder_tau_s;
+    const double later = std::max(0.0, speed - target_decel_ * ahead_s);
+    double capability_later = 0, ep_achieved = 0;
+    for (std::size_t c = 0; c < t.car_count; ++c)
+      capability_later += capability[c] > 0 ? std::min(capability[c], t.ed_capability_per_motor_car(later)) : 0.0;
+    for (std::size_t b = 0; b < t.bogie_count(); ++b)
+      if (in.bogies[b].pressure_valid)
+        ep_achieved += bogie_force_n(t.brake, bogie_friction(b),
+                                     std::min(finite_or(in.bogies[b].cylinder_pressure_pa, 0.0),
+                                              bogie_supervision_.expected_pa(b)));
+    ep_total = std::max(0.0, target_force - std::min(target_force, capability_later));
+    ed_total = std::min(capability_total, std::max(0.0, target_force - ep_achieved));
+  }
   for (std::size_t c = 0; c < kMaxCars; ++c)
     out_.ed_request_n[c] = capability_total > 0 ? ed_total * capability[c] / capability_total : 0.0;
-  const double ep_total = std::max(0.0, target_force - (emergency ? 0.0 : achieved_total));
 
   // EP over bogies in proportion to their load, each within what its adhesion
   // carries beside its ED share and what it gives at p_max; what a bogie
@@ -405,6 +510,7 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   // The estimator runs whenever the train brakes (beta_hat shows in every mode);
   // the mode decides whether its output is applied.
   const bool usable = speed_ok && pressures_ok && ed_ok;
+  const double span_s = dt_ + gap_s_;  // since the last period with every input
   const double beta = disturbance_correction(braking && !emergency, usable, sliding, speed, nominal / m.equivalent_total_kg);
   double correction = 0;  // m/s^2 added to the target deceleration
   Mode mode = k.mode;
@@ -419,6 +525,34 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
     if (speed_ok) pi_held_ = pi_correction(braking && !emergency, sliding, target_decel_, reference_.decel_mps2());
     else if (lost || !braking) pi_held_ = 0;
     correction = pi_held_;
+  } else if (k.mode == Mode::adaptive) {
+    s.degraded = lost;
+    // The target the cylinders will meet: where the train will be when what is sent now arrives.
+    const double ahead_s = config_.supervision.cylinder_dead_time_s + config_.supervision.cylinder_tau_s;
+    const double anticipated = emergency ? 0.0
+                                         : commanded_decel(cmd, std::max(0.0, speed - target_decel_ * ahead_s)) -
+                                               commanded_decel(cmd, speed);
+    adaptive_target_ = target_decel_ + (sliding ? std::min(0.0, anticipated) : anticipated);  // no more force into a slide
+    double ed_expected = 0;
+    const double ed_gain = 1 - std::exp(-dt_ / k.adaptive_ed_lag_s);
+    for (std::size_t c = 0; c < t.car_count; ++c) {
+      ed_expected_n_[c] += (out_.ed_request_n[c] - ed_expected_n_[c]) * ed_gain;
+      if (t.cars[c].motor && in.ed[c].valid && !in.ed[c].fault) ed_expected += ed_expected_n_[c];
+    }
+    // EP as the cylinders' model gives it from what was sent, not as measured:
+    // the command is made in the units of what is sent, so that a cylinder that
+    // delivers less (a leak, the hold band) shows in k rather than hiding in u.
+    // A failed bogie gives no more than it measures (cut out: nothing, as the
+    // redistribution counts it) nor than was sent (a transducer stuck high).
+    double ep_expected = 0;
+    for (std::size_t b = 0; b < t.bogie_count(); ++b) {
+      double pressure = bogie_supervision_.expected_pa(b);
+      if (bogie_supervision_.failed()[b]) pressure = std::min(pressure, finite_or(in.bogies[b].cylinder_pressure_pa, 0.0));
+      ep_expected += bogie_force_n(t.brake, bogie_friction(b), pressure);
+    }
+    const double u = (ep_expected + ed_expected) / m.equivalent_total_kg;
+    correction = adaptive_correction(braking && !emergency, usable, sliding, speed, u, span_s) + adaptive_target_ -
+                 target_decel_;
   }
   if (s.degraded) mode = Mode::nominal;
 
@@ -439,7 +573,8 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   s.brake_active = braking;
   s.emergency = emergency;
   s.beta_hat = beta_hat_;
-  s.beta_hat_final = (k.mode == Mode::decel) ? -correction : 0.0;  // what was applied this period
+  // What was applied this period, as the paper's beta would be.
+  s.beta_hat_final = (k.mode == Mode::decel || k.mode == Mode::adaptive) ? -correction : 0.0;
   s.target_decel_mps2 = target_decel_;
   s.measured_decel_mps2 = reference_.decel_mps2();
   s.reference_speed_mps = speed;

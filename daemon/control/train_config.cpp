@@ -7,6 +7,13 @@ namespace {
 constexpr double kmh(double v) { return v / 3.6; }
 }  // namespace
 
+std::string mode_list() {
+  std::string list;
+  for (std::size_t i = 0; i < kModeNames.size(); ++i)
+    list += (i == 0 ? "" : i + 1 == kModeNames.size() ? " or " : ", ") + std::string(kModeNames[i]);
+  return list;
+}
+
 std::size_t TrainConfig::motor_count() const {
   std::size_t n = 0;
   for (std::size_t c = 0; c < car_count; ++c) n += cars[c].motor ? 1 : 0;
@@ -92,6 +99,22 @@ std::vector<std::string> validate(const Config& config) {
   require(k.slide_slip_mps > 0 && k.slide_slip_mps < 5, "control.slide_slip_mps", "in (0, 5) m/s");
   require(k.slide_slip_ratio >= 0 && k.slide_slip_ratio < 0.5, "control.slide_slip_ratio", "0 to 0.5");
   require(k.ride_through_s >= 0 && k.ride_through_s <= 5, "control.ride_through_s", "0 to 5 s");
+  require(k.adaptive_lambda_per_s > 0 && k.adaptive_lambda_per_s < 0.5 / k.period_s, "control.adaptive_lambda_per_s",
+          "positive and well below the sampling rate");
+  require(k.adaptive_min_delay_s >= 0 && k.adaptive_min_delay_s <= 10, "control.adaptive_min_delay_s", "0 to 10 s");
+  require(k.adaptive_settled_sd_mps2 > 0 && k.adaptive_settled_sd_mps2 <= 0.5, "control.adaptive_settled_sd_mps2",
+          "in (0, 0.5] m/s^2");
+  require(k.adaptive_dead_zone_mps2 >= 0 && k.adaptive_dead_zone_mps2 < 0.5, "control.adaptive_dead_zone_mps2",
+          "0 to 0.5 m/s^2");
+  require(k.adaptive_inner_dead_zone_mps2 >= 0 && k.adaptive_inner_dead_zone_mps2 <= k.adaptive_dead_zone_mps2,
+          "control.adaptive_inner_dead_zone_mps2", "0 to control.adaptive_dead_zone_mps2");
+  require(k.adaptive_inner_time_s > 0 && k.adaptive_inner_time_s <= 30, "control.adaptive_inner_time_s",
+          "in (0, 30] s");
+  require(k.adaptive_rate_mps3 > 0 && k.adaptive_rate_mps3 <= 10, "control.adaptive_rate_mps3", "in (0, 10] m/s^3");
+  require(k.adaptive_trim_limit_mps2 >= 0 && k.adaptive_trim_limit_mps2 <= 0.2, "control.adaptive_trim_limit_mps2",
+          "0 to 0.2 m/s^2");
+  require(k.adaptive_trim_time_s > 0 && k.adaptive_trim_time_s <= 60, "control.adaptive_trim_time_s", "in (0, 60] s");
+  require(k.adaptive_ed_lag_s > 0 && k.adaptive_ed_lag_s <= 2, "control.adaptive_ed_lag_s", "in (0, 2] s");
   require(k.measured_decel_tau_s > 0, "control.measured_decel_tau_s", "positive");
   require(k.reference_decel_limit_mps2 > t.emergency_decel_mps2, "control.reference_decel_limit_mps2",
           "above the emergency deceleration");

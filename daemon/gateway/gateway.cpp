@@ -18,6 +18,7 @@ bp::GatewayMode wire_mode(control::Mode mode) {
     case control::Mode::nominal: return bp::GatewayMode::nominal;
     case control::Mode::decel: return bp::GatewayMode::decel;
     case control::Mode::pi: return bp::GatewayMode::pi;
+    case control::Mode::adaptive: return bp::GatewayMode::adaptive;
   }
   return bp::GatewayMode::nominal;
 }

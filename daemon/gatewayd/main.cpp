@@ -1,5 +1,5 @@
 // brake-gatewayd: the brake gateway daemon.
-//   brake-gatewayd --config FILE [--interface IFACE] [--mode nominal|decel|pi] [--check-config]
+//   brake-gatewayd --config FILE [--interface IFACE] [--mode nominal|decel|pi|adaptive] [--check-config]
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/signal_set.hpp>
 #include <csignal>
@@ -17,11 +17,6 @@ namespace {
 
 constexpr const char* kDefaultConfig = "/etc/brake-gateway/brake-gateway.toml";
 
-brake::control::Mode parse_mode(const std::string& m) {
-  using brake::control::Mode;
-  return m == "nominal" ? Mode::nominal : m == "pi" ? Mode::pi : Mode::decel;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -31,7 +26,7 @@ int main(int argc, char** argv) {
   app.add_option("--config", config_file, "Configuration file (TOML)")->capture_default_str();
   app.add_option("--interface", interface, "CAN interface, overriding can.interface");
   app.add_option("--mode", mode, "Control mode, overriding control.mode")
-      ->check(CLI::IsMember({"nominal", "decel", "pi"}));
+      ->check(CLI::IsMember(std::vector<std::string>(brake::control::kModeNames.begin(), brake::control::kModeNames.end())));
   app.add_flag("--check-config", check_only, "Validate the configuration and exit");
   app.add_flag("-v,--verbose", verbose, "Debug logging");
   CLI11_PARSE(app, argc, argv);
@@ -44,7 +39,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (!interface.empty()) config.interface = interface;
-  if (!mode.empty()) config.control.control.mode = parse_mode(mode);
+  if (!mode.empty()) config.control.control.mode = *brake::control::mode_from_name(mode);
   if (check_only) {
     std::printf("%s: ok (%zu cars, interface %s, period %.0f ms)\n", config_file.c_str(),
                 config.control.train.car_count, config.interface.c_str(), config.control.control.period_s * 1e3);

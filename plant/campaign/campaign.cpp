@@ -148,7 +148,7 @@ Campaign parse_campaign(std::string_view toml_text, const std::string& file_name
     if (!modes->is_array()) r.fail(modes, "modes", "expected a list of modes");
     for (const auto& item : *modes->as_array()) {
       const auto mode = control::mode_from_name(item.value<std::string>().value_or(""));
-      if (!mode) r.fail(&item, "modes", "expected nominal, decel or pi");
+      if (!mode) r.fail(&item, "modes", "expected " + control::mode_list());
       c.modes.push_back(*mode);
     }
   } else {

@@ -124,7 +124,7 @@ class PlantRun {
   double start_s_ = 0;
   std::uint64_t missed_ = 0;
   std::uint64_t stale_periods_ = 0;
-  std::array<std::uint64_t, 4> mode_periods_{};
+  std::array<std::uint64_t, bp::kGatewayModeNames.size()> mode_periods_{};
   bpl::RunResult result_;
   std::function<void()> done_;
 };

@@ -23,39 +23,48 @@ namespace bpl = brake::plant;
 namespace {
 
 void print_header() {
-  std::printf("%-30s | %-21s | %-21s | %-21s | %-21s | %-17s\n", "", "avg decel diff", "", "max inst diff", "",
-              "valve actions");
-  std::printf("%-30s | %10s %10s | %10s %10s | %10s %10s | %10s %10s | %5s %5s %5s\n", "scenario", "decel",
-              "nominal", "paper dec", "paper nom", "decel", "nominal", "paper dec", "paper nom", "dec", "nom", "rate");
+  std::printf("%-30s | %-38s | %-38s | %-28s\n", "", "avg decel diff", "max inst diff (from 8 s)", "valve actions");
+  std::printf("%-30s | %7s %7s %7s %7s %7s | %7s %7s %7s %7s %7s | %4s %4s %4s %5s %5s\n", "scenario", "adapt", "decel",
+              "nominal", "p.dec", "p.nom", "adapt", "decel", "nominal", "p.dec", "p.nom", "ada", "dec", "nom", "r.ada",
+              "r.dec");
 }
 
-void print_row(const std::string& name, const bpl::Metrics& dm, const bpl::Metrics& nm) {
+// One scenario's row; `adaptive` may be missing (runs recorded without it).
+void print_row(const std::string& name, const bpl::Metrics& dm, const bpl::Metrics& nm, const bpl::Metrics* am) {
   const auto paper = bpl::paper_row(name);
-  const double rate = nm.valve_actions ? double(dm.valve_actions) / nm.valve_actions - 1 : 0;
-  char paper_avg_d[16] = "", paper_avg_n[16] = "", paper_max_d[16] = "", paper_max_n[16] = "";
+  auto rate = [&](const bpl::Metrics& m) { return nm.valve_actions ? double(m.valve_actions) / nm.valve_actions - 1 : 0; };
+  char pa_d[16] = "", pa_n[16] = "", pm_d[16] = "", pm_n[16] = "", a_avg[16] = "-", a_max[16] = "-", a_v[16] = "-",
+       a_r[16] = "-";
   if (paper) {
     // Table 2 gives average decelerations, not differences: shown as given, with a '*'.
-    std::snprintf(paper_avg_d, sizeof paper_avg_d, paper->average_is_absolute ? "%.3f*" : "%+.3f", paper->avg_decel);
-    std::snprintf(paper_avg_n, sizeof paper_avg_n, paper->average_is_absolute ? "%.3f*" : "%+.3f", paper->avg_nominal);
-    std::snprintf(paper_max_d, sizeof paper_max_d, "%+.3f", paper->max_decel);
-    std::snprintf(paper_max_n, sizeof paper_max_n, "%+.3f", paper->max_nominal);
+    std::snprintf(pa_d, sizeof pa_d, paper->average_is_absolute ? "%.3f*" : "%+.3f", paper->avg_decel);
+    std::snprintf(pa_n, sizeof pa_n, paper->average_is_absolute ? "%.3f*" : "%+.3f", paper->avg_nominal);
+    std::snprintf(pm_d, sizeof pm_d, "%+.3f", paper->max_decel);
+    std::snprintf(pm_n, sizeof pm_n, "%+.3f", paper->max_nominal);
   }
-  std::printf("%-30s | %+10.3f %+10.3f | %10s %10s | %+10.3f %+10.3f | %10s %10s | %5u %5u %+4.0f%%\n", name.c_str(),
-              dm.avg_decel_diff, nm.avg_decel_diff, paper_avg_d, paper_avg_n, dm.max_inst_decel_diff,
-              nm.max_inst_decel_diff, paper_max_d, paper_max_n, dm.valve_actions, nm.valve_actions, 100 * rate);
+  if (am) {
+    std::snprintf(a_avg, sizeof a_avg, "%+.3f", am->avg_decel_diff);
+    std::snprintf(a_max, sizeof a_max, "%+.3f", am->max_inst_decel_diff);
+    std::snprintf(a_v, sizeof a_v, "%u", am->valve_actions);
+    std::snprintf(a_r, sizeof a_r, "%+.0f%%", 100 * rate(*am));
+  }
+  std::printf("%-30s | %7s %+7.3f %+7.3f %7s %7s | %7s %+7.3f %+7.3f %7s %7s | %4s %4u %4u %5s %+4.0f%%\n", name.c_str(),
+              a_avg, dm.avg_decel_diff, nm.avg_decel_diff, pa_d, pa_n, a_max, dm.max_inst_decel_diff,
+              nm.max_inst_decel_diff, pm_d, pm_n, a_v, dm.valve_actions, nm.valve_actions, a_r, 100 * rate(dm));
 }
 
 void print_footer() {
-  std::printf("* Table 2 reports the average deceleration itself. Valve rate: decel over nominal (paper Table 4: at "
-              "most +36%%).\n");
+  std::printf("* Table 2 reports the average deceleration itself. p.: the paper's. Valve rate: over nominal (paper "
+              "Table 4: at most +36%%).\n");
 }
 
 void print_valve_rates(const std::vector<bpl::ValveRate>& table) {
-  std::printf("\n%-30s | %5s %5s %5s | %5s\n", "Table 4: valve actions by kind", "dec", "nom", "rate", "paper");
+  std::printf("\n%-30s | %5s %5s %5s | %5s %5s | %5s\n", "Table 4: valve actions by kind", "ada", "dec", "nom", "r.ada",
+              "r.dec", "paper");
   for (const auto& v : table)
-    std::printf("%-30s | %5llu %5llu %+4.0f%% | %+4.0f%%\n", std::string(v.kind).c_str(),
-                static_cast<unsigned long long>(v.decel), static_cast<unsigned long long>(v.nominal), 100 * v.rate(),
-                100 * v.paper_rate);
+    std::printf("%-30s | %5llu %5llu %5llu | %+4.0f%% %+4.0f%% | %+4.0f%%\n", std::string(v.kind).c_str(),
+                static_cast<unsigned long long>(v.adaptive), static_cast<unsigned long long>(v.decel),
+                static_cast<unsigned long long>(v.nominal), 100 * v.rate(v.adaptive), 100 * v.rate(), 100 * v.paper_rate);
 }
 
 int run_all(const std::filesystem::path& dir, const std::string& config_file, bool json, const std::string& plot_dir,
@@ -74,20 +83,22 @@ int run_all(const std::filesystem::path& dir, const std::string& config_file, bo
   if (!json) print_header();
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const auto& name = scenarios[i].name;
-    const auto& [d, n] = rows[i];
+    const auto& [d, n, a] = rows[i];
     if (plot)
       bpl::write_plot(plot_dir + "/" + name + ".svg", name + " (" + scenarios[i].paper_reference + ")",
-                      {{"decel", &d.trace}, {"nominal", &n.trace}});
+                      {{"decel", &d.trace}, {"nominal", &n.trace}, {"adaptive", &a.trace}});
     if (json) {
-      std::cout << bpl::run_json(name, "decel", d).dump() << "\n" << bpl::run_json(name, "nominal", n).dump() << "\n";
+      std::cout << bpl::run_json(name, "decel", d).dump() << "\n" << bpl::run_json(name, "nominal", n).dump() << "\n"
+                << bpl::run_json(name, "adaptive", a).dump() << "\n";
       continue;
     }
-    print_row(name, d.metrics, n.metrics);
+    print_row(name, d.metrics, n.metrics, &a.metrics);
   }
   if (!json) {
     print_footer();
     print_valve_rates(bpl::valve_rates_by_kind(scenarios, rows));
-    std::printf("matrix: %zu scenarios x 2 modes in %.2f s wall on %u threads\n", rows.size(), wall, jobs);
+    std::printf("matrix: %zu scenarios x %zu modes in %.2f s wall on %u threads\n", rows.size(), bpl::kMatrixModes,
+                wall, jobs);
   }
   return 0;
 }
@@ -145,7 +156,8 @@ int print_rows_from(const std::string& file) {
   print_header();
   for (const auto& name : order) {
     const auto& modes = runs[name];
-    if (modes.count("decel") && modes.count("nominal")) print_row(name, modes.at("decel"), modes.at("nominal"));
+    if (modes.count("decel") && modes.count("nominal"))
+      print_row(name, modes.at("decel"), modes.at("nominal"), modes.count("adaptive") ? &modes.at("adaptive") : nullptr);
   }
   print_footer();
   return 0;
@@ -162,7 +174,8 @@ int main(int argc, char** argv) {
   app.add_option("--scenario", scenario_name, "Scenario name (in --scenario-dir) or a scenario file");
   app.add_option("--config", config_file,
                  "Simulate the train of this brake-gatewayd configuration (default: the paper's test train)");
-  app.add_option("--mode", mode_text, "Control mode")->check(CLI::IsMember({"nominal", "decel", "pi"}));
+  app.add_option("--mode", mode_text, "Control mode")
+      ->check(CLI::IsMember(std::vector<std::string>(bc::kModeNames.begin(), bc::kModeNames.end())));
   app.add_flag("--all", all, "Run every paper scenario in nominal and decel modes");
   app.add_option("--campaign", campaign, "Run a campaign (name in plant/campaigns or a file) and summarise it");
   app.add_option("--worst", worst_dir, "With --campaign: write each mode's worst case of each metric as a scenario here");
@@ -202,7 +215,7 @@ int main(int argc, char** argv) {
       return 2;
     }
     const auto scenario = bpl::find_scenario(scenario_name, scenario_dir);
-    const auto mode = mode_text == "nominal" ? bc::Mode::nominal : mode_text == "pi" ? bc::Mode::pi : bc::Mode::decel;
+    const auto mode = *bc::mode_from_name(mode_text);
     bpl::check_train(scenario, config_file);
     const auto config = bpl::load_train(config_file);
     const auto run = bpl::run_lockstep(scenario, mode, config, !csv.empty() || !plot.empty());
@@ -211,8 +224,9 @@ int main(int argc, char** argv) {
       const auto n = bpl::run_lockstep(scenario, bc::Mode::nominal, config, true);
       const auto d = bpl::run_lockstep(scenario, bc::Mode::decel, config, true);
       const auto p = bpl::run_lockstep(scenario, bc::Mode::pi, config, true);
+      const auto a = bpl::run_lockstep(scenario, bc::Mode::adaptive, config, true);
       bpl::write_plot(plot, scenario.name + " (" + scenario.paper_reference + ")",
-                 {{"decel", &d.trace}, {"nominal", &n.trace}, {"pi", &p.trace}});
+                      {{"decel", &d.trace}, {"nominal", &n.trace}, {"pi", &p.trace}, {"adaptive", &a.trace}});
     }
     const auto& m = run.metrics;
     if (json) {

@@ -40,15 +40,27 @@ void for_each_run(std::size_t runs, unsigned threads, const std::function<void(s
 std::vector<MatrixRow> run_matrix(const std::vector<Scenario>& scenarios, const config::GatewayConfig& config,
                                   bool keep_trace, unsigned threads) {
   std::vector<MatrixRow> rows(scenarios.size());
-  for_each_run(2 * scenarios.size(), threads, [&](std::size_t k) {
-    auto& row = rows[k / 2];
-    if (k % 2 == 0) {
-      row.decel = run_lockstep(scenarios[k / 2], control::Mode::decel, config, keep_trace);
-    } else {
-      row.nominal = run_lockstep(scenarios[k / 2], control::Mode::nominal, config, keep_trace);
+  for_each_run(kMatrixModes * scenarios.size(), threads, [&](std::size_t k) {
+    auto& row = rows[k / kMatrixModes];
+    const auto& s = scenarios[k / kMatrixModes];
+    switch (k % kMatrixModes) {
+      case 0: row.decel = run_lockstep(s, control::Mode::decel, config, keep_trace); break;
+      case 1: row.nominal = run_lockstep(s, control::Mode::nominal, config, keep_trace); break;
+      default: row.adaptive = run_lockstep(s, control::Mode::adaptive, config, keep_trace); break;
     }
   });
   return rows;
+}
+
+std::vector<Scenario> table4_groups(const std::filesystem::path& scenario_dir, unsigned seeds) {
+  std::vector<Scenario> scenarios;
+  for (unsigned seed = 1; seed <= seeds; ++seed)
+    for (const auto& row : kPaperRows) {
+      if (row.test_kind.empty()) continue;
+      scenarios.push_back(find_scenario(std::string(row.scenario), scenario_dir));
+      scenarios.back().seed = seed;
+    }
+  return scenarios;
 }
 
 std::vector<ValveRate> valve_rates_by_kind(const std::vector<Scenario>& scenarios, const std::vector<MatrixRow>& rows) {
@@ -57,9 +69,10 @@ std::vector<ValveRate> valve_rates_by_kind(const std::vector<Scenario>& scenario
     const auto paper = paper_row(scenarios[i].name);
     if (!paper || paper->test_kind.empty()) continue;
     auto kind = std::find_if(table.begin(), table.end(), [&](const ValveRate& v) { return v.kind == paper->test_kind; });
-    if (kind == table.end()) kind = table.insert(table.end(), ValveRate{paper->test_kind, 0, 0, paper->valve_rate});
+    if (kind == table.end()) kind = table.insert(table.end(), ValveRate{paper->test_kind, 0, 0, 0, paper->valve_rate});
     kind->decel += rows[i].decel.metrics.valve_actions;
     kind->nominal += rows[i].nominal.metrics.valve_actions;
+    kind->adaptive += rows[i].adaptive.metrics.valve_actions;
   }
   return table;
 }

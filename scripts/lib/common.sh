@@ -12,7 +12,7 @@ build_dir=${BUILD_DIR:-$project/build}
 brake_packages=(
   build-essential cmake pkg-config git file
   libboost-dev libspdlog-dev libfmt-dev libgtest-dev libgmock-dev
-  libsystemd-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
+  libsystemd-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libeigen3-dev
   qemu-system-x86 busybox-static can-utils cpio iproute2 systemd util-linux
 )
 # The sanitizer and fuzzing build (scripts/test, scripts/fuzz).

@@ -81,13 +81,7 @@ TEST(Ato, StationStopsTrackTheCommand) {
 // over seeds 1-8). Summed per kind over five noise seeds, as groups, decel may
 // add no more valve actions than the paper's rate for that kind.
 TEST(Table4, ValveActionsPerKindOfTestRiseNoMoreThanThePapersRates) {
-  std::vector<bpl::Scenario> scenarios;
-  for (unsigned seed = 1; seed <= 5; ++seed)
-    for (const auto& row : bpl::kPaperRows) {
-      if (row.test_kind.empty()) continue;
-      scenarios.push_back(bpl::find_scenario(std::string(row.scenario), BRAKE_SOURCE_DIR "/plant/scenarios"));
-      scenarios.back().seed = seed;
-    }
+  const auto scenarios = bpl::table4_groups(BRAKE_SOURCE_DIR "/plant/scenarios", 5);
   const auto rows = bpl::run_matrix(scenarios, brake::config::GatewayConfig{}, false);
   const auto table = bpl::valve_rates_by_kind(scenarios, rows);
   EXPECT_EQ(table.size(), 6u);

@@ -89,7 +89,7 @@ TEST(Campaign, ErrorsNameFileLineAndKeyAndNothingRuns) {
                 .find("test.toml:2: scenarios: no-such-scenario: no such scenario"),
             std::string::npos);
   EXPECT_EQ(error_of("name = \"x\"\nscenarios = [\"friction-0.5\"]\nmodes = [\"fast\"]\n"),
-            "test.toml:3: modes: expected nominal, decel or pi");
+            "test.toml:3: modes: expected nominal, decel, pi or adaptive");
   EXPECT_EQ(error_of("name = \"x\"\nscenarios = [\"friction-0.5\"]\nseeds = \"many\"\n"),
             "test.toml:3: seeds: expected an integer");
   // A value out of the scenario schema's range, of the wrong type, or a key the schema does not have.

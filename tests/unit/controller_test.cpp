@@ -393,20 +393,24 @@ TEST(Controller, OutputsStayWithinPhysicalLimits) {
   }
 }
 
-TEST(Controller, StepAllocatesNothingAndIsDeterministic) {
-  PointMassLoop a, b;
-  a.true_friction_motor = b.true_friction_motor = 0.45;
-  bc::Controller ca(a.config), cb(b.config);
-  const long before = brake::runtime::heap_allocations.load();
-  for (int k = 0; k < 100000; ++k) {
-    if (k % 1500 == 0) a.speed = b.speed = 22.2;  // keep braking from speed, through every phase
-    const auto& oa = ca.step(a.inputs());
-    const auto& ob = cb.step(b.inputs());
-    ASSERT_EQ(std::memcmp(oa.target_pressure_pa.data(), ob.target_pressure_pa.data(), sizeof oa.target_pressure_pa), 0);
-    a.advance(oa);
-    b.advance(ob);
+TEST(Controller, StepAllocatesNothingAndIsDeterministicInEveryMode) {
+  for (const auto mode : {bc::Mode::nominal, bc::Mode::decel, bc::Mode::pi, bc::Mode::adaptive}) {
+    PointMassLoop a, b;
+    a.true_friction_motor = b.true_friction_motor = 0.45;
+    a.config.control.mode = b.config.control.mode = mode;
+    bc::Controller ca(a.config), cb(b.config);
+    const long before = brake::runtime::heap_allocations.load();
+    for (int k = 0; k < 50000; ++k) {
+      if (k % 1500 == 0) a.speed = b.speed = 22.2;  // keep braking from speed, through every phase
+      const auto& oa = ca.step(a.inputs());
+      const auto& ob = cb.step(b.inputs());
+      ASSERT_EQ(std::memcmp(oa.target_pressure_pa.data(), ob.target_pressure_pa.data(), sizeof oa.target_pressure_pa),
+                0);
+      a.advance(oa);
+      b.advance(ob);
+    }
+    EXPECT_EQ(brake::runtime::heap_allocations.load() - before, 0) << bc::kModeNames[static_cast<std::size_t>(mode)];
   }
-  EXPECT_EQ(brake::runtime::heap_allocations.load() - before, 0);
 }
 
 // Without a speed the train is not known to stand: a first period before any

@@ -126,7 +126,7 @@ TEST(GatewayConfig, AnEmptyFileIsThePaperTrain) {
 
 TEST(GatewayConfig, ErrorsNameFileLineAndKey) {
   EXPECT_EQ(error_of("[can]\ninterface = 5\n"), "gw.toml:2: can.interface: expected a string");
-  EXPECT_EQ(error_of("[control]\n\nmode = \"fast\"\n"), "gw.toml:3: control.mode: expected nominal, decel or pi");
+  EXPECT_EQ(error_of("[control]\n\nmode = \"fast\"\n"), "gw.toml:3: control.mode: expected nominal, decel, pi or adaptive");
   EXPECT_EQ(error_of("[brake]\nefficency = 0.9\n"), "gw.toml:2: brake.efficency: unknown key");
   EXPECT_EQ(error_of("[realtime]\npriority = 120\n"), "gw.toml:2: realtime.priority: must be between 0 and 99");
   EXPECT_EQ(error_of("[timeouts]\nfeedback_ms = 5\n"), "gw.toml:2: timeouts.feedback_ms: shorter than one control period");

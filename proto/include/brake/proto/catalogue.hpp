@@ -123,7 +123,7 @@ enum Signal : std::size_t { failed_bogies, decel_error, load_ratio, holding_brak
 // Values of BrakeCommand.brake_mode.
 enum class BrakeMode : std::uint8_t { release = 0, service = 1, fast = 2, emergency = 3, ato = 4 };
 // Values of GatewayStatus.mode.
-enum class GatewayMode : std::uint8_t { offline = 0, nominal = 1, decel = 2, pi = 3 };
+enum class GatewayMode : std::uint8_t { offline = 0, nominal = 1, decel = 2, pi = 3, adaptive = 4 };
 
 // Bits of GatewayHealth.fault_flags.
 enum FaultBit : std::uint16_t {
@@ -153,8 +153,8 @@ inline constexpr std::array<ValueName, 16> kFaultBitNames{{
 
 inline constexpr std::array<ValueName, 5> kBrakeModeNames{{
     {0, "release"}, {1, "service"}, {2, "fast"}, {3, "emergency"}, {4, "ato"}}};
-inline constexpr std::array<ValueName, 4> kGatewayModeNames{{
-    {0, "offline"}, {1, "nominal"}, {2, "decel"}, {3, "pi"}}};
+inline constexpr std::array<ValueName, 5> kGatewayModeNames{{
+    {0, "offline"}, {1, "nominal"}, {2, "decel"}, {3, "pi"}, {4, "adaptive"}}};
 
 // ---- signals -------------------------------------------------------------------
 inline constexpr std::array<SignalSpec, brake_command::count> kBrakeCommandSignals{{
@@ -190,7 +190,7 @@ inline constexpr std::array<SignalSpec, car_target::count> kCarTargetSignals{{
 }};
 
 inline constexpr std::array<SignalSpec, gateway_status::count> kGatewayStatusSignals{{
-    {"mode", 12, 3, 1, 0, 0, 3, "", "Effective control mode (offline on shutdown)", kGatewayModeNames},
+    {"mode", 12, 3, 1, 0, 0, 4, "", "Effective control mode (offline on shutdown)", kGatewayModeNames},
     {"beta_hat", 15, 12, 0.001, -2.048, -2.048, 2.047, "m/s^2", "Estimated lumped disturbance (paper Eq. 10)"},
     {"beta_hat_final", 27, 12, 0.001, -2.048, -2.048, 2.047, "m/s^2", "Disturbance applied after delay, anti-skid and dead zone (Eq. 12)"},
     {"target_decel", 39, 11, 0.001, 0, 0, 2.047, "m/s^2", "Target deceleration magnitude"},

@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "brake/control/beta_estimator.hpp"
+#include "brake/control/gain_disturbance_estimator.hpp"
 #include "brake/control/holding_brake.hpp"
 #include "brake/control/reference_speed.hpp"
 #include "brake/control/supervision.hpp"
@@ -112,9 +113,12 @@ class Controller {
   void supervise(const Inputs& in, bool braking, bool watched, double load_ratio) noexcept;
   void hold(const Inputs& in, bool braking, double speed, bool speed_ok, const Masses& m) noexcept;
   double nominal_force(const Inputs& in, bool& pressures_ok, bool& ed_ok) const noexcept;
+  double ed_achieved_total(const Inputs& in) const noexcept;
   double disturbance_correction(bool braking, bool usable, bool sliding, double speed,
                                 double nominal_decel) noexcept;
   double pi_correction(bool braking, bool sliding, double target, double measured) noexcept;
+  double adaptive_correction(bool braking, bool usable, bool sliding, double speed, double nominal_decel,
+                             double span_s) noexcept;
   void blend(const Inputs& in, double target_force, const Masses& m, double defended_factor, double speed,
              bool speed_ok) noexcept;
   double bogie_friction(std::size_t bogie) const noexcept;
@@ -141,6 +145,18 @@ class Controller {
   double beta_final_ = 0;
   double pi_integral_ = 0;
   double pi_held_ = 0;       // the PI correction of the last period with a speed
+  GainDisturbanceEstimator adaptive_;
+  bool adaptive_running_ = false, adaptive_on_ = false;
+  double adaptive_time_s_ = 0, adaptive_final_ = 0, adaptive_applied_ = 0;
+  GainDisturbance adaptive_held_;    // the estimate the correction is made from (dead zone)
+  double adaptive_drift_s_ = 0;      // how long the estimate has been off it by the inner band
+  double adaptive_trim_ = 0;         // m/s^2: the integrated part of the correction
+  bool adaptive_slid_ = false;       // an axle slid in this brake application
+  double adaptive_slide_cap_ = 1e9;  // the correction when it first did
+  // What the traction units were asked for, through their response: the
+  // adaptive mode's ED force, so that an error of their feedback is not one of its.
+  std::array<double, kMaxCars> ed_expected_n_{};
+  double adaptive_target_ = 0;  // the target ahead by the cylinders' dead time and lag
   double target_decel_ = 0;
   std::array<double, kMaxBogies> fallback_pressure_pa_{};
   Outputs out_;

@@ -18,9 +18,11 @@ inline constexpr std::size_t kAxlesPerBogie = 2;
 inline constexpr std::size_t kMaxBogies = kMaxCars * kBogiesPerCar;
 inline constexpr double kGravity = 9.80665;
 
-enum class Mode : unsigned char { nominal, decel, pi };
+enum class Mode : unsigned char { nominal, decel, pi, adaptive };
 // The modes as the configuration and the command lines spell them, in enum order.
-inline constexpr std::array<std::string_view, 3> kModeNames = {"nominal", "decel", "pi"};
+inline constexpr std::array<std::string_view, 4> kModeNames = {"nominal", "decel", "pi", "adaptive"};
+// All of them as a list, for messages: "nominal, decel, pi or adaptive".
+std::string mode_list();
 constexpr std::string_view mode_name(Mode mode) noexcept { return kModeNames[static_cast<std::size_t>(mode)]; }
 constexpr std::optional<Mode> mode_from_name(std::string_view name) noexcept {
   for (std::size_t i = 0; i < kModeNames.size(); ++i)
@@ -87,6 +89,19 @@ struct ControlConfig {
   double slide_slip_mps = 0.3;      // an axle this much (plus slide_slip_ratio of the speed) below the
   double slide_slip_ratio = 0.02;   //   reference slides, whether or not its WSP unit flags it yet
   double ride_through_s = 0.5;      // unusable feedback shorter than this keeps beta_hat (a late frame is not a new brake)
+  // The adaptive mode (gain_disturbance_estimator.hpp): a = k u + d estimated, u = (target - d) / k applied.
+  double adaptive_lambda_per_s = 2.0;     // its filter on speed and nominal deceleration
+  double adaptive_min_delay_s = 0.5;      // applied no earlier than this after initiation ...
+  double adaptive_settled_sd_mps2 = 0.1;  // ... and once the command it gives is this certain
+  double adaptive_dead_zone_mps2 = 0.03;  // the estimate applied moves when it is off by this at the target ...
+  double adaptive_inner_dead_zone_mps2 = 0.01;  // ... or by this for adaptive_inner_time_s
+  double adaptive_inner_time_s = 2.0;
+  double adaptive_rate_mps3 = 2.0;        // and reaches the cylinders at most this fast
+  double adaptive_ed_lag_s = 0.15;        // how fast a traction unit follows its request
+  // What the estimate does not explain (the cylinders' delivery, the lags) is
+  // integrated over adaptive_trim_time_s, within +-adaptive_trim_limit_mps2.
+  double adaptive_trim_limit_mps2 = 0.05;
+  double adaptive_trim_time_s = 4.0;
   // The PI deceleration-feedback reference (Nankyo et al., the paper's [6-8]).
   double pi_kp = 0.5;
   double pi_ki = 0.4;               // 1/s

@@ -1,0 +1,59 @@
+#include "brake/control/gain_disturbance_estimator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace brake::control {
+
+GainDisturbanceEstimator::GainDisturbanceEstimator(const GainDisturbanceConfig& config, double) noexcept
+    : c_(config) {
+  reset(0, 0);
+}
+
+void GainDisturbanceEstimator::reset(double speed_mps, double nominal_decel_mps2) noexcept {
+  x_ << 1.0, 0.0;
+  p_ = Eigen::Vector2d(c_.initial_gain_sd * c_.initial_gain_sd,
+                       c_.initial_disturbance_sd_mps2 * c_.initial_disturbance_sd_mps2)
+           .asDiagonal();
+  speed_filtered_ = speed_mps;
+  nominal_filtered_ = 0;
+  disturbance_regressor_ = 0;
+  last_nominal_ = nominal_decel_mps2;
+}
+
+void GainDisturbanceEstimator::update(double speed_mps, double nominal_decel_mps2, double dt_s, bool learn) noexcept {
+  if (!(dt_s > 0) || !std::isfinite(speed_mps) || !std::isfinite(nominal_decel_mps2)) return;
+  // One recursion for all three, x += g (input - x), so that they stay alike:
+  // the speed's lag behind its filter, scaled to the filtered deceleration,
+  // follows y += g (a - y) exactly when a is the mean deceleration over the step.
+  const double g = 1 - std::exp(-c_.lambda_per_s * dt_s);
+  speed_filtered_ += (speed_mps - speed_filtered_) * g;
+  nominal_filtered_ += (0.5 * (last_nominal_ + nominal_decel_mps2) - nominal_filtered_) * g;
+  last_nominal_ = nominal_decel_mps2;
+  disturbance_regressor_ += (1 - disturbance_regressor_) * g;
+  // Predict: both parameters wander.
+  p_(0, 0) += c_.gain_walk_per_sqrt_s * c_.gain_walk_per_sqrt_s * dt_s;
+  p_(1, 1) += c_.disturbance_walk_mps2_per_sqrt_s * c_.disturbance_walk_mps2_per_sqrt_s * dt_s;
+  if (!learn) return;
+  const double y = (speed_filtered_ - speed_mps) * g / ((1 - g) * dt_s);
+  const Eigen::RowVector2d h(nominal_filtered_, disturbance_regressor_);
+  // Correct with this period's filtered deceleration.
+  const double s = (h * p_ * h.transpose())(0, 0) + c_.measurement_sd_mps2 * c_.measurement_sd_mps2;
+  const Eigen::Vector2d k = p_ * h.transpose() / s;
+  x_ += k * (y - (h * x_)(0, 0));
+  p_ = (Eigen::Matrix2d::Identity() - k * h) * p_;
+  p_ = 0.5 * (p_ + p_.transpose());  // keep it symmetric against rounding
+}
+
+GainDisturbance GainDisturbanceEstimator::bounded(double gain_lo, double gain_hi,
+                                                  double disturbance_limit_mps2) const noexcept {
+  return {std::clamp(x_(0), gain_lo, gain_hi), std::clamp(x_(1), -disturbance_limit_mps2, disturbance_limit_mps2)};
+}
+
+double GainDisturbanceEstimator::command_sd(double target_mps2) const noexcept {
+  const double k = x_(0);
+  const Eigen::RowVector2d j(-(target_mps2 - x_(1)) / (k * k), -1 / k);
+  return std::sqrt(std::max(0.0, (j * p_ * j.transpose())(0, 0)));
+}
+
+}  // namespace brake::control

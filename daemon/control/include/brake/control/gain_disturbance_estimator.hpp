@@ -1,0 +1,60 @@
+#pragma once
+// The train's deceleration as a gain on the nominal one plus a disturbance,
+//   a = k * u + d,     u = F_B_nom / M_nom (from measured pressures and ED feedback),
+// estimated with a Kalman filter over x = [k, d]. k holds what scales with
+// the brake force (pad friction, mass, rigging, transducer gain), d what does
+// not (gradient, running resistance). The paper's beta lumps both: for a
+// multiplicative error its correction is right at one brake level only, and
+// the dead zone then holds a residual. Both sides are low-passed alike at
+// lambda so that a is never differentiated from speed noise (as the paper's
+// Eq. 9 does), which makes d enter through 1 - exp(-lambda t):
+//   y = lambda (v_f - v) = k * u_f + d * (1 - exp(-lambda t)).
+// k and d are random walks: k slow (friction with speed), d faster (a
+// gradient that changes). Eigen's fixed-size matrices: no heap. Pure.
+#include <Eigen/Core>
+
+namespace brake::control {
+
+struct GainDisturbanceConfig {
+  double lambda_per_s = 2.0;         // the filter on both sides
+  double gain_walk_per_sqrt_s = 0.01;
+  double disturbance_walk_mps2_per_sqrt_s = 0.05;
+  double measurement_sd_mps2 = 0.02; // speed noise through the filter, correlated: an honest bound
+  double initial_gain_sd = 0.3;
+  double initial_disturbance_sd_mps2 = 0.3;
+};
+
+// An estimate of k and d, and the nominal deceleration that gives a target by it.
+struct GainDisturbance {
+  double gain = 1, disturbance_mps2 = 0;
+  double nominal_for(double target_mps2) const noexcept { return (target_mps2 - disturbance_mps2) / gain; }
+};
+
+class GainDisturbanceEstimator {
+ public:
+  GainDisturbanceEstimator(const GainDisturbanceConfig& config, double period_s) noexcept;
+  // Braking starts: the train runs at `speed` under nominal deceleration u; k = 1, d = 0 with the initial uncertainty.
+  void reset(double speed_mps, double nominal_decel_mps2) noexcept;
+  // One period: the train's speed and its nominal deceleration u; dt_s may span a gap.
+  // Without `learn` (an axle slides: the rail, not the cylinders, sets the force)
+  // the filters run on and the estimate holds.
+  void update(double speed_mps, double nominal_decel_mps2, double dt_s, bool learn = true) noexcept;
+
+  double gain() const noexcept { return x_(0); }
+  double disturbance_mps2() const noexcept { return x_(1); }
+  const Eigen::Matrix2d& covariance() const noexcept { return p_; }
+  // The estimate within bounds it may be believed in (a failed sensor cannot make k tiny).
+  GainDisturbance bounded(double gain_lo, double gain_hi, double disturbance_limit_mps2) const noexcept;
+  // The standard deviation of the nominal deceleration that gives `target` by the estimate.
+  double command_sd(double target_mps2) const noexcept;
+
+ private:
+  GainDisturbanceConfig c_;
+  Eigen::Vector2d x_;
+  Eigen::Matrix2d p_;
+  double speed_filtered_ = 0, nominal_filtered_ = 0;
+  double last_nominal_ = 0;           // the speed's change over a period is the mean u over it
+  double disturbance_regressor_ = 0;  // 1 - exp(-lambda t): how much of d the filter has let through
+};
+
+}  // namespace brake::control

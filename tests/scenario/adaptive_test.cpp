@@ -1,0 +1,99 @@
+// The adaptive mode against decel, the paper's method, on the paper's rows
+// over noise seeds 1-8 (worst over seeds), and on the faults that once made
+// it under-brake. Bounds are what the mode holds, with margin; the README
+// says which of issue 11's goals it meets and which it does not.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include "brake/plant/lockstep.hpp"
+#include "matrix.hpp"
+#include "paper_figures.hpp"
+
+namespace bc = brake::control;
+namespace bpl = brake::plant;
+
+namespace {
+
+struct Worst {
+  double max_from_8s = 0, avg = 0, avg_jerk_limited = 0;
+};
+
+Worst worst_over_seeds(std::string_view name, bc::Mode mode) {
+  Worst w;
+  for (unsigned seed = 1; seed <= 8; ++seed) {
+    auto s = bpl::find_scenario(std::string(name), BRAKE_SOURCE_DIR "/plant/scenarios");
+    s.seed = seed;
+    const auto m = bpl::run_lockstep(s, mode, brake::config::GatewayConfig{}).metrics;
+    EXPECT_TRUE(m.stopped) << name << " seed " << seed;
+    w.max_from_8s = std::max(w.max_from_8s, std::abs(m.max_inst_decel_diff));
+    w.avg = std::max(w.avg, std::abs(m.avg_decel_diff));
+    w.avg_jerk_limited = std::max(w.avg_jerk_limited, std::abs(m.avg_decel_diff_jerk_limited));
+  }
+  return w;
+}
+
+}  // namespace
+
+// From 8 s every Table 2 and 3 row within 0.065 but ramp-varying (a gradient
+// that never stops changing, trailed by the pneumatic lag: 0.09), each better
+// than decel on its worst seed (decel: up to 0.148).
+TEST(Adaptive, FromEightSecondsEveryPaperRowIsWithinHalfThePapersEnvelopeAndBetterThanDecel) {
+  for (const auto& row : bpl::kPaperRows) {
+    if (row.scenario.starts_with("antiskid") || row.scenario.starts_with("ato")) continue;
+    const auto a = worst_over_seeds(row.scenario, bc::Mode::adaptive);
+    const auto d = worst_over_seeds(row.scenario, bc::Mode::decel);
+    std::printf("%-30s adaptive max %.3f avg %.3f (jerk-limited %.3f) | decel max %.3f avg %.3f\n",
+                std::string(row.scenario).c_str(), a.max_from_8s, a.avg, a.avg_jerk_limited, d.max_from_8s, d.avg);
+    EXPECT_LE(a.max_from_8s, row.scenario == "ramp-varying" ? 0.09 : 0.065) << row.scenario;
+    EXPECT_LT(a.max_from_8s, d.max_from_8s) << row.scenario;
+    // The average against the target as the paper steps it carries the
+    // build-up (some -0.012 m/s^2 of dead time and fill, in every mode); against the jerk-limited target it is small.
+    EXPECT_LE(a.avg_jerk_limited, 0.03) << row.scenario;
+  }
+}
+
+// Valve actions, summed per kind of test over seeds 1-5 as Table 4 counts
+// them: within the paper's rate for every kind but the line ramp, where
+// following a gradient that changes all the time moves the cylinders.
+TEST(Adaptive, ValveActionsPerKindStayWithinThePapersRatesButOnTheLineRamp) {
+  const auto scenarios = bpl::table4_groups(BRAKE_SOURCE_DIR "/plant/scenarios", 5);
+  const auto rows = bpl::run_matrix(scenarios, brake::config::GatewayConfig{}, false);
+  for (const auto& kind : bpl::valve_rates_by_kind(scenarios, rows)) {
+    std::printf("%-32s adaptive %+.0f %%  decel %+.0f %%  paper %+.0f %%\n", std::string(kind.kind).c_str(),
+                100 * kind.rate(kind.adaptive), 100 * kind.rate(), 100 * kind.paper_rate);
+    EXPECT_LE(kind.rate(kind.adaptive), kind.kind == "line ramp" ? 1.3 : kind.paper_rate) << kind.kind;
+  }
+}
+
+// A transducer that reads high must not hold ED back: the hand-over asks ED
+// for what EP gives by the lower of the reading and the cylinder's model.
+// Trusting the reading, this stop was 20 % long (nominal: 11 %, the bogie vents and is failed).
+TEST(Adaptive, ATransducerStuckHighDoesNotMakeABlendedStopShort) {
+  const std::string path = testing::TempDir() + "stuck-high-blended.toml";
+  std::ofstream(path) << "name = \"stuck-high-blended\"\n[train]\nload = \"AW2\"\ninitial_speed_kmh = 140\n"
+                         "ed_enabled = true\n[command]\nmode = \"service\"\nlevel = 100\n"
+                         "[actual]\npressure_sensor_stuck_kpa = { 2 = 600 }\n";
+  const auto s = bpl::load_scenario(path);
+  const auto a = bpl::run_lockstep(s, bc::Mode::adaptive, brake::config::GatewayConfig{}).metrics;
+  const auto n = bpl::run_lockstep(s, bc::Mode::nominal, brake::config::GatewayConfig{}).metrics;
+  ASSERT_TRUE(a.stopped);
+  EXPECT_LT(a.stop_distance_error_pct, 6.0);
+  EXPECT_LT(a.stop_distance_error_pct, n.stop_distance_error_pct + 3.0);
+  EXPECT_GT(a.avg_decel_diff, -0.1);
+}
+
+// ATO station stops against the jerk-limited target: better than decel.
+TEST(Adaptive, AtoStopsFollowTheJerkLimitedTargetCloserThanDecel) {
+  for (const char* name : {"ato-1", "ato-2"}) {
+    const auto s = bpl::find_scenario(name, BRAKE_SOURCE_DIR "/plant/scenarios");
+    const auto a = bpl::run_lockstep(s, bc::Mode::adaptive, brake::config::GatewayConfig{}).metrics;
+    const auto d = bpl::run_lockstep(s, bc::Mode::decel, brake::config::GatewayConfig{}).metrics;
+    EXPECT_LE(std::abs(a.max_inst_decel_diff_jerk_limited), 0.16) << name;
+    EXPECT_LT(std::abs(a.max_inst_decel_diff_jerk_limited), std::abs(d.max_inst_decel_diff_jerk_limited)) << name;
+    EXPECT_LT(std::abs(a.avg_decel_diff_jerk_limited), 0.01) << name;
+  }
+}

@@ -1,0 +1,83 @@
+// The adaptive mode's estimator against trains whose gain and disturbance are
+// known: a = k u + d integrated exactly, sampled every 10 ms as the gateway does.
+#include <gtest/gtest.h>
+
+#define EIGEN_RUNTIME_NO_MALLOC
+#include <Eigen/Core>
+
+#include <cmath>
+
+#include "brake/control/gain_disturbance_estimator.hpp"
+#include "brake/plant/gaussian_noise.hpp"
+
+namespace bc = brake::control;
+
+namespace {
+
+constexpr double kDt = 0.01;
+
+// A brake build-up: u rises to 1 m/s^2 over 1.5 s after a 0.3 s dead time, then holds.
+double build_up(double t) { return std::clamp((t - 0.3) / 1.5, 0.0, 1.0); }
+
+struct Truth {
+  double gain, disturbance;
+};
+
+// Estimates after `seconds` of braking a train with gain k and disturbance d, speed noise `noise_mps`.
+Truth estimate(double k, double d, double seconds, double noise_mps, std::uint64_t seed = 1) {
+  bc::GainDisturbanceEstimator e(bc::GainDisturbanceConfig{}, kDt);
+  brake::plant::GaussianNoise noise(seed);
+  double v = 30, t = 0;
+  e.reset(v, 0);
+  Eigen::internal::set_is_malloc_allowed(false);  // the estimator allocates nothing
+  while (t < seconds) {
+    // Exact over the step: u is linear in it, so the speed falls by the mean deceleration.
+    const double u0 = build_up(t), u1 = build_up(t + kDt);
+    v -= (k * 0.5 * (u0 + u1) + d) * kDt;
+    t += kDt;
+    e.update(v + noise_mps * noise(), u1, kDt);
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  return {e.gain(), e.disturbance_mps2()};
+}
+
+}  // namespace
+
+TEST(GainDisturbanceEstimator, OneBuildUpGivesTheDecelerationAtEveryLevel) {
+  for (const auto& [k, d] : {Truth{0.7, 0.0}, Truth{1.4, 0.0}, Truth{1.0, 0.2}, Truth{1.0, -0.25}, Truth{0.8, 0.15}}) {
+    // After one build-up to a held level, what the train does at that level is known exactly ...
+    const auto r = estimate(k, d, 6, 0);
+    EXPECT_NEAR(r.gain + r.disturbance, k + d, 0.005) << k << " " << d;
+    // ... and at 0.6 of it within 10 % of what a lumped beta would be wrong by there (0.4 |k - 1|).
+    const double lumped_error = 0.4 * std::abs(k - 1);
+    EXPECT_NEAR(0.6 * r.gain + r.disturbance, 0.6 * k + d, 0.1 * lumped_error + 0.005) << k << " " << d;
+  }
+}
+
+TEST(GainDisturbanceEstimator, SpeedNoiseMovesTheEstimateLittle) {
+  // The bench's 3 mm/s at every 10 ms reading, over eight seeds.
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    const auto r = estimate(0.75, 0.1, 6, 0.003, seed);
+    EXPECT_NEAR(r.gain, 0.75, 0.03) << seed;
+    EXPECT_NEAR(r.disturbance, 0.1, 0.03) << seed;
+  }
+}
+
+TEST(GainDisturbanceEstimator, TheCommandMakesTheTargetAndIsCertainOnlyOnceExcited) {
+  bc::GainDisturbanceEstimator e(bc::GainDisturbanceConfig{}, kDt);
+  e.reset(30, 0);
+  const double sd_before = e.command_sd(1.0);
+  double v = 30, t = 0;
+  while (t < 6) {
+    const double u0 = build_up(t), u1 = build_up(t + kDt);
+    v -= (0.8 * 0.5 * (u0 + u1) + 0.1) * kDt;
+    t += kDt;
+    e.update(v, u1, kDt);
+  }
+  // With k = 0.8 and d = 0.1, a target of 1.0 m/s^2 needs u = (1.0 - 0.1) / 0.8.
+  EXPECT_NEAR(e.bounded(0.5, 2.0, 1.0).nominal_for(1.0), 1.125, 0.01);
+  EXPECT_GT(sd_before, 0.2);
+  EXPECT_LT(e.command_sd(1.0), 0.05);
+  // Bounded: a gain it may not believe is clamped.
+  EXPECT_NEAR(e.bounded(0.9, 2.0, 1.0).nominal_for(1.0), (1.0 - e.disturbance_mps2()) / 0.9, 1e-12);
+}
