@@ -196,8 +196,13 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
     adaptive_.update(speed, nominal_decel, span_s, !sliding);
     adaptive_time_s_ += span_s;
   }
+  // On once the command is certain, and at the latest after decel's delay:
+  // a weak train's command stays uncertain in absolute terms (it scales with
+  // 1/k^2), and waiting for it would leave the train that needs the most
+  // correction with none.
   if (!adaptive_on_ && (adaptive_time_s_ < k.adaptive_min_delay_s ||
-                        adaptive_.command_sd(target_decel_) > k.adaptive_settled_sd_mps2))
+                        (adaptive_.command_sd(target_decel_) > k.adaptive_settled_sd_mps2 &&
+                         adaptive_time_s_ < k.delay_s)))
     return 0;
   const double target = adaptive_target_;
   const GainDisturbance now = adaptive_.bounded(0.5, 2.0, k.beta_limit_mps2);

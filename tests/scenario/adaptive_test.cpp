@@ -19,7 +19,7 @@ namespace bpl = brake::plant;
 namespace {
 
 struct Worst {
-  double max_from_8s = 0, avg = 0, avg_jerk_limited = 0;
+  double max_from_8s = 0, avg = 0, avg_jerk_limited = 0, max_after_buildup = 0;
 };
 
 Worst worst_over_seeds(std::string_view name, bc::Mode mode) {
@@ -32,6 +32,7 @@ Worst worst_over_seeds(std::string_view name, bc::Mode mode) {
     w.max_from_8s = std::max(w.max_from_8s, std::abs(m.max_inst_decel_diff));
     w.avg = std::max(w.avg, std::abs(m.avg_decel_diff));
     w.avg_jerk_limited = std::max(w.avg_jerk_limited, std::abs(m.avg_decel_diff_jerk_limited));
+    w.max_after_buildup = std::max(w.max_after_buildup, std::abs(m.max_inst_decel_diff_after_buildup));
   }
   return w;
 }
@@ -46,8 +47,10 @@ TEST(Adaptive, FromEightSecondsEveryPaperRowIsWithinHalfThePapersEnvelopeAndBett
     if (row.scenario.starts_with("antiskid") || row.scenario.starts_with("ato")) continue;
     const auto a = worst_over_seeds(row.scenario, bc::Mode::adaptive);
     const auto d = worst_over_seeds(row.scenario, bc::Mode::decel);
-    std::printf("%-30s adaptive max %.3f avg %.3f (jerk-limited %.3f) | decel max %.3f avg %.3f\n",
-                std::string(row.scenario).c_str(), a.max_from_8s, a.avg, a.avg_jerk_limited, d.max_from_8s, d.avg);
+    std::printf("%-30s max from 8 s, after build-up, avg, avg jerk-limited: adaptive %.3f %.3f %.3f %.3f | "
+                "decel %.3f %.3f %.3f %.3f\n",
+                std::string(row.scenario).c_str(), a.max_from_8s, a.max_after_buildup, a.avg, a.avg_jerk_limited,
+                d.max_from_8s, d.max_after_buildup, d.avg, d.avg_jerk_limited);
     EXPECT_LE(a.max_from_8s, row.scenario == "ramp-varying" ? 0.09 : 0.065) << row.scenario;
     EXPECT_LT(a.max_from_8s, d.max_from_8s) << row.scenario;
     // The average against the target as the paper steps it carries the
@@ -96,4 +99,22 @@ TEST(Adaptive, AtoStopsFollowTheJerkLimitedTargetCloserThanDecel) {
     EXPECT_LT(std::abs(a.max_inst_decel_diff_jerk_limited), std::abs(d.max_inst_decel_diff_jerk_limited)) << name;
     EXPECT_LT(std::abs(a.avg_decel_diff_jerk_limited), 0.01) << name;
   }
+}
+
+// The weakest corner of the paper's envelope: pads at 0.25, a crush-loaded
+// train reported empty, 35 per mille downhill. Its command never becomes
+// certain in absolute terms (it scales with 1/k^2); waiting for it left this
+// train without correction (stop +152 %, as nominal). At the latest after
+// decel's delay the mode acts, and brakes it no worse than decel.
+TEST(Adaptive, TheWeakestTrainOfTheEnvelopeIsCorrectedNoLaterThanDecelWouldAndNoWorse) {
+  const auto s = bpl::parse_scenario("name = \"weakest\"\n[train]\nload = \"AW3\"\nreported_load = \"AW0\"\n"
+                                     "initial_speed_kmh = 140\ned_enabled = true\n[command]\nmode = \"service\"\n"
+                                     "level = 100\n[friction]\nconstant = 0.25\n[track]\ngradient_per_mille = -35\n"
+                                     "[sensors]\npressure_gain = 1.08\n",
+                                     "weakest.toml");
+  const auto a = bpl::run_lockstep(s, bc::Mode::adaptive, brake::config::GatewayConfig{}).metrics;
+  const auto d = bpl::run_lockstep(s, bc::Mode::decel, brake::config::GatewayConfig{}).metrics;
+  ASSERT_TRUE(a.stopped);
+  EXPECT_LE(a.stop_distance_error_pct, d.stop_distance_error_pct + 2.0);
+  EXPECT_GE(a.avg_decel_diff, d.avg_decel_diff - 0.02);
 }
