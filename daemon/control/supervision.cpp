@@ -41,7 +41,13 @@ void BogieSupervision::update(bool braking, std::size_t bogies, const std::array
       off_s_[b] = 0;
       continue;
     }
-    if (backup[b]) failed_[b] = true;
+    // On its local backup for the time, as long as a bogie off its target: a
+    // target or two late (a loaded host) is a backup period, not a failed bogie.
+    if (backup[b]) {
+      off_s_[b] += dt_;
+      if (off_s_[b] >= c_.bogie_time_s) failed_[b] = true;
+      continue;
+    }
     // A WSP dump is meant to miss the target, and without a reading there is nothing to judge.
     if (wsp_active[b] || !measured[b]) {
       off_s_[b] = 0;

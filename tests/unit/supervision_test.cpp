@@ -112,9 +112,12 @@ TEST(BogieSupervision, ACutOutALeakAndABackupAreFailedWsPDumpsAreNot) {
   EXPECT_FALSE(raised_late);
   EXPECT_FALSE(b.s.failed()[3]);
   EXPECT_FALSE(b.s.failed()[0]);
-  // A bogie unit on its local backup has lost our targets: failed at once.
+  // A bogie unit on its local backup has lost our targets: failed after the
+  // time, not for a late target or two.
   b.backup[0] = true;
-  b.update();
+  for (int k = 0; k < 3; ++k) b.update();
+  EXPECT_FALSE(b.s.failed()[0]);
+  for (int k = 0; k < periods(1.5); ++k) b.update();
   EXPECT_TRUE(b.s.failed()[0]);
   // Until the next release.
   b.backup.reset();

@@ -197,29 +197,36 @@ TEST_F(System, EightCarAllMotorTrainOnA1MbitBusClosesTheLoopAndAgreesWithBrakeSi
 // within 5 % of where it stops unfaulted. At 80 % of full service, where the
 // three other bogies can take it within the design adhesion of 0.16 (at
 // full service near 1.175 m/s^2 they cannot: 3 bogies would need 0.17).
-TEST_F(System, ACutOutBogieIsFailedOnTheBusAndTheOthersTakeOver) {
-  const auto scenario = tmp("cut-out-60kmh.toml");
-  std::ofstream(scenario) << "name = \"cut-out-60kmh\"\n[train]\nload = \"AW3\"\ninitial_speed_kmh = 60\n"
-                             "[command]\nmode = \"service\"\nlevel = 80\n[actual]\ncut_out_at_s = { 2 = 0 }\n";
+TEST_F(System, ACutOutBogieAndALeakingCylinderAreFailedOnTheBusAndTheOthersTakeOver) {
   const auto unfaulted = tmp("unfaulted-60kmh.toml");
   std::ofstream(unfaulted) << "name = \"unfaulted-60kmh\"\n[train]\nload = \"AW3\"\ninitial_speed_kmh = 60\n"
                               "[command]\nmode = \"service\"\nlevel = 80\n";
-  auto gw = gatewayd("decel", "gatewayd-cut-out");
-  std::this_thread::sleep_for(500ms);
-  auto train = plant(scenario, "plant-cut-out");
-  ASSERT_EQ(train.wait(), 0) << train.err();
-  gw.signal(SIGTERM);
-  EXPECT_EQ(gw.wait(5s), 0) << gw.err();
-  const auto can = last_json_line(train.out());
-  const auto& faults = can["faults"];
-  EXPECT_NE(std::find(faults.begin(), faults.end(), "bogie_fault"), faults.end()) << can.dump();
-  EXPECT_EQ(can["failed_bogies"], 2) << "bogie 2 (BogieFeedback 0x201), bit 1";
-  EXPECT_NE(gw.err().find("bogie 2 (car 1 bogie 2, BogieFeedback 0x201) does not follow its target"), std::string::npos)
-      << gw.err();
   Process sim({BRAKE_SIM, "--scenario", unfaulted, "--mode", "decel", "--json"}, tmp("sim-unfaulted"));
   ASSERT_EQ(sim.wait(), 0) << sim.err();
   const double expected = last_json_line(sim.out())["stop_distance_m"].get<double>();
-  EXPECT_NEAR(can["stop_distance_m"].get<double>(), expected, 0.05 * expected);
+  struct Fault {
+    const char *name, *actual, *log;
+    int failed_bogies;
+  };
+  for (const auto& f : {Fault{"cut-out", "cut_out_at_s = { 2 = 0 }", "bogie 2 (car 1 bogie 2, BogieFeedback 0x201)", 2},
+                        Fault{"leaking", "cylinder_leak_per_s = { 3 = 2.0 }\ncylinder_leak_at_s = { 3 = 5 }",
+                              "bogie 3 (car 2 bogie 1, BogieFeedback 0x202)", 4}}) {
+    const auto scenario = tmp(std::string(f.name) + "-60kmh.toml");
+    std::ofstream(scenario) << "name = \"" << f.name << "-60kmh\"\n[train]\nload = \"AW3\"\ninitial_speed_kmh = 60\n"
+                            << "[command]\nmode = \"service\"\nlevel = 80\n[actual]\n" << f.actual << "\n";
+    auto gw = gatewayd("decel", std::string("gatewayd-") + f.name);
+    std::this_thread::sleep_for(500ms);
+    auto train = plant(scenario, std::string("plant-") + f.name);
+    ASSERT_EQ(train.wait(), 0) << train.err();
+    gw.signal(SIGTERM);
+    EXPECT_EQ(gw.wait(5s), 0) << gw.err();
+    const auto can = last_json_line(train.out());
+    const auto& faults = can["faults"];
+    EXPECT_NE(std::find(faults.begin(), faults.end(), "bogie_fault"), faults.end()) << f.name << can.dump();
+    EXPECT_EQ(can["failed_bogies"], f.failed_bogies) << f.name << ": GatewaySupervision.failed_bogies";
+    EXPECT_NE(gw.err().find(std::string(f.log) + " does not follow its target"), std::string::npos) << gw.err();
+    EXPECT_NEAR(can["stop_distance_m"].get<double>(), expected, 0.05 * expected) << f.name;
+  }
 }
 
 // ---- faults -------------------------------------------------------------------------

@@ -33,7 +33,7 @@ class DecelSupervision {
 // A bogie whose measured pressure stays further than the band from what its
 // target should have given by now (the target through the cylinder's dead
 // time and lag) for longer than the time, outside WSP activity, or that
-// reports its local backup, is failed until the next release. Far beyond
+// reports its local backup for that time, is failed until the next release. Far beyond
 // the band the time shortens in proportion: n bands off, a (n - 1)th of it.
 class BogieSupervision {
  public:
