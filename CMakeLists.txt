@@ -1,6 +1,6 @@
 cmake_minimum_required(VERSION 3.25)
 project(brake-gateway VERSION 0.1.0 LANGUAGES CXX
-        DESCRIPTION "Real-time SocketCAN gateway doing closed-loop deceleration control for metro train brakes")
+        DESCRIPTION "closed-loop deceleration control for metro train brakes on SocketCAN")
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -29,6 +29,8 @@ endif()
 # Warnings are errors in our own code only; third-party headers come in as SYSTEM.
 add_library(brake_warnings INTERFACE)
 target_compile_options(brake_warnings INTERFACE -Wall -Wextra -Werror -Wshadow -Wconversion -Wno-sign-conversion)
+# Every program's --version (and so its man page's header).
+target_compile_definitions(brake_warnings INTERFACE BRAKE_VERSION="${PROJECT_VERSION}")
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(BrakeVcanTest)
@@ -55,6 +57,7 @@ add_subdirectory(proto)
 add_subdirectory(daemon)
 add_subdirectory(plant)
 add_subdirectory(systemd)
+add_subdirectory(man)
 add_subdirectory(bench)
 if(BUILD_TESTING)
   add_subdirectory(tests)

@@ -51,3 +51,9 @@ set_tests_properties(systemd_unit_and_package PROPERTIES LABELS packaging TIMEOU
 add_test(NAME brakectl_cli COMMAND ${PROJECT_SOURCE_DIR}/tests/proto/brakectl_test.sh $<TARGET_FILE:brakectl>
                                    ${PROJECT_SOURCE_DIR})
 set_tests_properties(brakectl_cli PROPERTIES LABELS unit)
+
+# The generated blocks of docs/*.md against what the programs print now (label
+# docs); alone, so that its 20 s on every core do not disturb the VM tests.
+add_test(NAME docs_current COMMAND ${CMAKE_COMMAND} -E env BUILD_DIR=${PROJECT_BINARY_DIR}
+                                   ${PROJECT_SOURCE_DIR}/scripts/docs --check)
+set_tests_properties(docs_current PROPERTIES LABELS docs RUN_SERIAL TRUE TIMEOUT 300)

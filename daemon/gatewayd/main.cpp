@@ -20,7 +20,8 @@ constexpr const char* kDefaultConfig = "/etc/brake-gateway/brake-gateway.toml";
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"brake-gatewayd: closed-loop deceleration control of metro train brakes on SocketCAN"};
+  CLI::App app{"brake-gatewayd: closed-loop deceleration control of metro train brakes on SocketCAN", "brake-gatewayd"};
+  app.set_version_flag("--version", BRAKE_VERSION);
   std::string config_file = kDefaultConfig, interface, mode;
   bool check_only = false, verbose = false;
   app.add_option("--config", config_file, "Configuration file (TOML)")->capture_default_str();

@@ -132,7 +132,8 @@ class PlantRun {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"brake-plant: the train model on CAN, in real time, against brake-gatewayd"};
+  CLI::App app{"brake-plant: the train model on CAN, in real time, against brake-gatewayd", "brake-plant"};
+  app.set_version_flag("--version", BRAKE_VERSION);
   std::string interface, scenario_name, csv, plot, config_file;
   std::string scenario_dir = bpl::default_scenario_dir();
   double lead_in_s = 1.0;

@@ -1,5 +1,5 @@
 // brake-sim: the plant and the daemon's controller in lockstep, no CAN.
-//   brake-sim [--config FILE] --scenario NAME|FILE --mode nominal|decel|pi [--json] [--csv FILE] [--plot FILE]
+//   brake-sim [--config FILE] --scenario NAME|FILE --mode nominal|decel|pi|adaptive [--json] [--csv FILE] [--plot FILE]
 //   brake-sim [--config FILE] --all [--json] [--plot-dir DIR] [--jobs N]
 //   brake-sim [--config FILE] --campaign NAME|FILE [--json] [--plot FILE.svg] [--worst DIR] [--jobs N]
 #include <CLI/CLI.hpp>
@@ -166,7 +166,8 @@ int print_rows_from(const std::string& file) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"brake-sim: the train model and the gateway's controller in lockstep, without CAN"};
+  CLI::App app{"brake-sim: the train model and the gateway's controller in lockstep, without CAN", "brake-sim"};
+  app.set_version_flag("--version", BRAKE_VERSION);
   std::string scenario_name, mode_text = "decel", csv, plot, plot_dir, config_file, campaign, worst_dir;
   std::string scenario_dir = bpl::default_scenario_dir();
   bool all = false, json = false;
@@ -176,13 +177,13 @@ int main(int argc, char** argv) {
                  "Simulate the train of this brake-gatewayd configuration (default: the paper's test train)");
   app.add_option("--mode", mode_text, "Control mode")
       ->check(CLI::IsMember(std::vector<std::string>(bc::kModeNames.begin(), bc::kModeNames.end())));
-  app.add_flag("--all", all, "Run every paper scenario in nominal and decel modes");
+  app.add_flag("--all", all, "Run every paper scenario in nominal, decel and adaptive modes");
   app.add_option("--campaign", campaign, "Run a campaign (name in plant/campaigns or a file) and summarise it");
   app.add_option("--worst", worst_dir, "With --campaign: write each mode's worst case of each metric as a scenario here");
   app.add_flag("--json", json, "One JSON object per run");
   app.add_option("--csv", csv, "Write the trace of the run as CSV");
   app.add_option("--plot", plot,
-                 "Write an SVG plot of deceleration against time for all three modes; with --campaign, its heat map");
+                 "Write an SVG plot of deceleration against time for every mode; with --campaign, its heat map");
   app.add_option("--plot-dir", plot_dir, "With --all: one SVG per scenario in this directory");
   app.add_option("--jobs", jobs, "With --all: runs at once (default: one per core)")->check(CLI::NonNegativeNumber);
   app.add_option("--scenario-dir", scenario_dir, "Where scenario names are looked up");

@@ -204,7 +204,8 @@ int busload(std::size_t cars, std::size_t motor_cars, double period_ms, double b
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"brakectl: decode, encode and describe the brake gateway's CAN protocol"};
+  CLI::App app{"brakectl: decode, encode and describe the brake gateway's CAN protocol", "brakectl"};
+  app.set_version_flag("--version", BRAKE_VERSION);
   app.require_subcommand(1);
 
   auto* dec = app.add_subcommand("decode", "Decode candump output (screen or -L log format) from FILE or stdin");

@@ -7,16 +7,18 @@ build_dir=${BUILD_DIR:-$project/build}
 
 # Build and run-time needs, including the vcan VM harness (qemu, busybox,
 # can-utils, cpio), the tools the tests drive (iproute2, systemd-analyze, and
-# util-linux's setpriv and prlimit), and `file`, which CPack's shlibdeps step
-# runs on every binary of the package.
+# util-linux's setpriv and prlimit), `file`, which CPack's shlibdeps step
+# runs on every binary of the package, and help2man for the man pages.
 brake_packages=(
-  build-essential cmake pkg-config git file
+  build-essential cmake pkg-config git file help2man
   libboost-dev libspdlog-dev libfmt-dev libgtest-dev libgmock-dev
   libsystemd-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libeigen3-dev
   qemu-system-x86 busybox-static can-utils cpio iproute2 systemd util-linux
 )
 # The sanitizer and fuzzing build (scripts/test, scripts/fuzz).
 sanitize_packages=(clang libclang-rt-14-dev)
+# Only the tests: Debian's package checker, and groff to render the man pages.
+test_packages=(lintian groff-base)
 sanitize_dir=${SANITIZE_BUILD_DIR:-$project/build-sanitize}
 tsan_dir=${TSAN_BUILD_DIR:-$project/build-tsan}
 

@@ -33,11 +33,22 @@ deb=$(ls "$work"/pkg/brake-gateway_*.deb)
 contents=$(dpkg-deb -c "$deb")
 for f in ./usr/sbin/brake-gatewayd ./usr/bin/brakectl ./usr/bin/brake-plant ./usr/bin/brake-sim \
          ./usr/lib/systemd/system/brake-gatewayd.service ./usr/lib/sysusers.d/brake-gateway.conf \
-         ./etc/brake-gateway/brake-gateway.toml ./usr/share/brake-gateway/brake.dbc; do
+         ./etc/brake-gateway/brake-gateway.toml ./usr/share/brake-gateway/brake.dbc \
+         ./usr/share/man/man8/brake-gatewayd.8.gz ./usr/share/man/man5/brake-gateway.toml.5.gz \
+         ./usr/share/man/man1/brakectl.1.gz ./usr/share/man/man1/brake-sim.1.gz ./usr/share/man/man1/brake-plant.1.gz \
+         ./usr/share/doc/brake-gateway/copyright ./usr/share/doc/brake-gateway/changelog.gz; do
   grep -q " $f\$" <<<"$contents" || fail "package lacks $f"
 done
 dpkg-deb -e "$deb" "$work/control"
 grep -qx /etc/brake-gateway/brake-gateway.toml "$work/control/conffiles" || fail "configuration is not a conffile"
 grep -q 'systemd-sysusers brake-gateway.conf' "$work/control/postinst" || fail "postinst does not create the user"
 grep -q '^u brake-gateway ' "$src/systemd/brake-gateway.sysusers" || fail "sysusers entry missing"
-echo "package $(basename "$deb"): $(wc -l <<<"$contents") entries"
+# Debian's own checker, pedantic included: no error, no warning, no override.
+tags=$(lintian --pedantic "$deb" 2>/dev/null) || fail "lintian did not run: $tags"
+grep -E '^[EW]: ' <<<"$tags" && fail "lintian reports the tags above"
+# The man pages render, and the daemon's says what its options are.
+man_text=$(zcat "$build/man/brake-gatewayd.8.gz" | groff -man -Tutf8 -ww -z 2>&1) || fail "brake-gatewayd.8: $man_text"
+[ -z "$man_text" ] || fail "brake-gatewayd.8 has groff warnings: $man_text"
+zgrep -q -- 'check\\-config' "$build/man/brake-gatewayd.8.gz" || fail "brake-gatewayd.8 lacks --check-config"
+zgrep -q 'adaptive_trim_time_s' "$build/man/brake-gateway.toml.5.gz" || fail "brake-gateway.toml.5 lacks the configuration"
+echo "package $(basename "$deb"): $(wc -l <<<"$contents") entries, lintian clean"
