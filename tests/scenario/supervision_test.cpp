@@ -59,11 +59,14 @@ bool deliverable(const bpl::Scenario& s) {
   return true;
 }
 
-}  // namespace
+// Every deliverable combination of the family, run in `mode`; the worst |avg| and |max|.
+struct Worst {
+  int runs = 0;
+  double avg = 0, max = 0;
+};
 
-TEST(UnsafeDirection, EveryDeliverableCombinationOfUnderBrakingErrorsStaysInTheEnvelopeInDecelMode) {
-  int deliverable_runs = 0;
-  double worst_avg = 0, worst_max = 0;
+Worst under_braking_family(bc::Mode mode, double avg_bound) {
+  Worst w;
   for (double friction : {0.26, 0.30, 0.34})
     for (double gradient : {0.0, -10.0, -20.0, -30.0})
       for (const char* reported : {"AW0", "AW1", "AW2"})
@@ -71,22 +74,34 @@ TEST(UnsafeDirection, EveryDeliverableCombinationOfUnderBrakingErrorsStaysInTheE
           const Errors e{friction, gradient, reported, gain};
           const auto s = bpl::parse_scenario(text(e), "under.toml");
           if (!deliverable(s)) continue;
-          ++deliverable_runs;
-          const auto d = run(s, bc::Mode::decel);
+          ++w.runs;
+          const auto d = run(s, mode);
           const auto& m = d.metrics;
-          ASSERT_TRUE(m.stopped) << text(e);
-          // The paper's 0.1 on the average is out of reach where the first 4 s are far off: decel
-          // applies no correction before its delay (paper 4.3), so a reading of AW0 on a crush-loaded
-          // train with a downhill line starts 0.5 m/s^2 short. Measured: 9 of 42 at 0.100-0.111.
-          EXPECT_LE(std::abs(m.avg_decel_diff), 0.115) << text(e);
+          EXPECT_TRUE(m.stopped) << text(e);
+          EXPECT_LE(std::abs(m.avg_decel_diff), avg_bound) << text(e);
           EXPECT_LE(std::abs(m.max_inst_decel_diff), 0.12) << text(e);
           EXPECT_FALSE(d.faults_raised & bp::fault_decel_shortfall) << text(e);
-          worst_avg = std::max(worst_avg, std::abs(m.avg_decel_diff));
-          worst_max = std::max(worst_max, std::abs(m.max_inst_decel_diff));
+          w.avg = std::max(w.avg, std::abs(m.avg_decel_diff));
+          w.max = std::max(w.max, std::abs(m.max_inst_decel_diff));
         }
-  std::cout << deliverable_runs << " deliverable combinations of 108; worst |avg| " << worst_avg << ", worst |max| "
-            << worst_max << "\n";
-  EXPECT_GT(deliverable_runs, 40);  // the family is not emptied by the feasibility test
+  std::cout << w.runs << " deliverable combinations of 108; worst |avg| " << w.avg << ", worst |max| " << w.max << "\n";
+  EXPECT_GT(w.runs, 40);  // the family is not emptied by the feasibility test
+  return w;
+}
+
+}  // namespace
+
+// The paper's 0.1 on the average is out of reach where the first 4 s are far
+// off: decel applies no correction before its delay (paper 4.3), so a reading
+// of AW0 on a crush-loaded train with a downhill line starts 0.5 m/s^2 short.
+// Measured: 9 of 42 at 0.100-0.111.
+TEST(UnsafeDirection, EveryDeliverableCombinationOfUnderBrakingErrorsStaysInTheEnvelopeInDecelMode) {
+  under_braking_family(bc::Mode::decel, 0.115);
+}
+
+// The adaptive mode corrects from the build-up on: within the paper's envelope on every one.
+TEST(UnsafeDirection, EveryDeliverableCombinationOfUnderBrakingErrorsStaysInThePapersEnvelopeInAdaptiveMode) {
+  under_braking_family(bc::Mode::adaptive, 0.1);
 }
 
 TEST(UnsafeDirection, ALowLoadReadingNoLongerCapsTheForceThatMakesUpForIt) {
