@@ -169,7 +169,8 @@ double Controller::disturbance_correction(bool braking, bool usable, bool slidin
 // paper's rules stay: nothing without a command or in emergency, no added
 // force while an axle slides, bounded, a dead zone against valve wear, and
 // the same ride-through. It switches on once the command it gives is
-// certain (the build-up excites k and d apart) rather than after a fixed 4 s.
+// certain (the build-up excites k and d apart), from 0.5 s, and at the
+// latest after decel's delay.
 double Controller::adaptive_correction(bool braking, bool usable, bool sliding, double speed, double nominal_decel,
                                        double span_s) noexcept {
   const auto& k = config_.control;
@@ -205,6 +206,7 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
                          adaptive_time_s_ < k.delay_s)))
     return 0;
   const double target = adaptive_target_;
+  // A gain outside [1/2, 2] is a failed sensor, not a train: the force stays within twice or half the nominal.
   const GainDisturbance now = adaptive_.bounded(0.5, 2.0, k.beta_limit_mps2);
   // The dead zone is on the estimate, not on the correction: the correction
   // follows the target by the held k and d (the target moves the cylinders
