@@ -134,12 +134,13 @@ TEST_F(System, EightCarAllMotorTrainOnA1MbitBusClosesTheLoopAndAgreesWithBrakeSi
   // TCG is no real-time machine: on a loaded host a process runs a stretch of
   // periods late (both report them), the bogie units see their targets late
   // and brake on backup meanwhile, and the run says nothing about the
-  // gateway. Such a run is repeated, once; a clean run is one with at most two
-  // backup periods.
+  // gateway. Such a run is repeated, up to three runs in all (two disturbed
+  // runs in a row were seen on an idle host); a clean run is one with at most
+  // two backup periods.
   auto r = eight_car_run(train, scenario);
-  if (r.backup_periods > 2) {
-    std::cout << "first run disturbed by the host: " << r.late_periods << " late periods, " << r.backup_periods
-              << " on backup; again\n";
+  for (int attempt = 2; attempt <= 3 && r.backup_periods > 2; ++attempt) {
+    std::cout << "run " << attempt - 1 << " disturbed by the host: " << r.late_periods << " late periods, "
+              << r.backup_periods << " on backup; again\n";
     r = eight_car_run(train, scenario);
   }
   ASSERT_LE(r.backup_periods, 2u) << "no clean run: " << r.late_periods << " periods late\n" << r.plant_log;
