@@ -24,6 +24,8 @@ Controller::Controller(const Config& config)
       bogie_supervision_(config.supervision, config.control.period_s),
       load_plausibility_(config.supervision, config.control.period_s),
       holding_(config.holding, config.control.period_s),
+      cylinder_lead_s_(config.supervision.cylinder_dead_time_s + config.supervision.cylinder_tau_s),
+      ed_lag_gain_(1 - std::exp(-config.control.period_s / config.control.adaptive_ed_lag_s)),
       adaptive_(GainDisturbanceConfig{.lambda_per_s = config.control.adaptive_lambda_per_s}, config.control.period_s) {
   const auto errors = validate(config);
   if (!errors.empty()) throw std::invalid_argument("invalid configuration: " + errors.front());
@@ -76,14 +78,6 @@ double Controller::commanded_decel(const CommandInput& cmd, double speed) const 
     case Demand::ato: return std::clamp(finite_or(cmd.ato_target_mps2, 0.0), 0.0, t.fast_decel_mps2);
   }
   return 0;
-}
-
-double Controller::ed_achieved_total(const Inputs& in) const noexcept {
-  double total = 0;
-  for (std::size_t c = 0; c < config_.train.car_count; ++c)
-    if (config_.train.cars[c].motor && in.ed[c].valid && std::isfinite(in.ed[c].achieved_n))
-      total += std::max(0.0, in.ed[c].achieved_n);
-  return total;
 }
 
 double Controller::nominal_force(const Inputs& in, bool& pressures_ok, bool& ed_ok) const noexcept {
@@ -342,8 +336,7 @@ void Controller::blend(const Inputs& in, double target_force, const Masses& m, d
     // the time EP arrives, and ED fills what EP has achieved meanwhile: the
     // lower of the measured pressure and the cylinder's model of what was
     // sent, so that a transducer reading high cannot hold ED back.
-    const double ahead_s = config_.supervision.cylinder_dead_time_s + config_.supervision.cylinder_tau_s;
-    const double later = std::max(0.0, speed - target_decel_ * ahead_s);
+    const double later = std::max(0.0, speed - target_decel_ * cylinder_lead_s_);
     double capability_later = 0, ep_achieved = 0;
     for (std::size_t c = 0; c < t.car_count; ++c)
       capability_later += capability[c] > 0 ? std::min(capability[c], t.ed_capability_per_motor_car(later)) : 0.0;
@@ -535,15 +528,13 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   } else if (k.mode == Mode::adaptive) {
     s.degraded = lost;
     // The target the cylinders will meet: where the train will be when what is sent now arrives.
-    const double ahead_s = config_.supervision.cylinder_dead_time_s + config_.supervision.cylinder_tau_s;
     const double anticipated = emergency ? 0.0
-                                         : commanded_decel(cmd, std::max(0.0, speed - target_decel_ * ahead_s)) -
+                                         : commanded_decel(cmd, std::max(0.0, speed - target_decel_ * cylinder_lead_s_)) -
                                                commanded_decel(cmd, speed);
     adaptive_target_ = target_decel_ + (sliding ? std::min(0.0, anticipated) : anticipated);  // no more force into a slide
     double ed_expected = 0;
-    const double ed_gain = 1 - std::exp(-dt_ / k.adaptive_ed_lag_s);
     for (std::size_t c = 0; c < t.car_count; ++c) {
-      ed_expected_n_[c] += (out_.ed_request_n[c] - ed_expected_n_[c]) * ed_gain;
+      ed_expected_n_[c] += (out_.ed_request_n[c] - ed_expected_n_[c]) * ed_lag_gain_;
       if (t.cars[c].motor && in.ed[c].valid && !in.ed[c].fault) ed_expected += ed_expected_n_[c];
     }
     // EP as the cylinders' model gives it from what was sent, not as measured:

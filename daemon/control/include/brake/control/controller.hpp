@@ -113,7 +113,6 @@ class Controller {
   void supervise(const Inputs& in, bool braking, bool watched, double load_ratio) noexcept;
   void hold(const Inputs& in, bool braking, double speed, bool speed_ok, const Masses& m) noexcept;
   double nominal_force(const Inputs& in, bool& pressures_ok, bool& ed_ok) const noexcept;
-  double ed_achieved_total(const Inputs& in) const noexcept;
   double disturbance_correction(bool braking, bool usable, bool sliding, double speed,
                                 double nominal_decel) noexcept;
   double pi_correction(bool braking, bool sliding, double target, double measured) noexcept;
@@ -135,6 +134,8 @@ class Controller {
   double holding_beta_ = 0;  // beta_hat last seen while moving: the gradient the holding brake holds against
   std::array<double, kMaxBogies> hold_floor_pa_{};  // no target below this while held
   std::array<double, kMaxBogies> pmax_force_n_{};  // what each bogie gives at p_max, by the preset
+  double cylinder_lead_s_;   // how long what is sent takes to act: the cylinders' dead time and lag
+  double ed_lag_gain_;       // a traction unit's response per period (adaptive_ed_lag_s)
   double since_initiation_s_ = 0;
   bool estimating_ = false;
   double braking_time_s_ = 0;
