@@ -47,6 +47,16 @@ add_test(NAME systemd_unit_and_package
                  $<TARGET_FILE:brake-gatewayd>)
 set_tests_properties(systemd_unit_and_package PROPERTIES LABELS packaging TIMEOUT 300 RESOURCE_LOCK package)
 
+# The package under systemd as PID 1 in the VM (label systemd): the service as
+# an operator meets it, and the closed loop on Debian's PREEMPT_RT kernel.
+add_test(NAME systemd_service
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/systemd/vm_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR}/tests/systemd/service_checks.sh)
+add_test(NAME systemd_rt_kernel
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/systemd/vm_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR}/tests/systemd/rt_kernel_checks.sh --kernel-package linux-image-rt-amd64)
+set_tests_properties(systemd_service systemd_rt_kernel PROPERTIES LABELS systemd TIMEOUT 900 RESOURCE_LOCK "vm;package")
+
 # brakectl's command line (label unit).
 add_test(NAME brakectl_cli COMMAND ${PROJECT_SOURCE_DIR}/tests/proto/brakectl_test.sh $<TARGET_FILE:brakectl>
                                    ${PROJECT_SOURCE_DIR})

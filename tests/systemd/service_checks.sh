@@ -1,0 +1,151 @@
+#!/usr/bin/env bash
+# The service as an operator meets it, under systemd as PID 1 in the test VM
+# (run by service_test.sh through tests/vm/run-in-vm --systemd): install the
+# package, start, status, journal, the sandbox observed from outside the
+# process, the watchdog and Restart= with brake-plant closing the loop, a bad
+# configuration, stop, upgrade, remove and purge.
+#   service_checks.sh RESULTS_DIR
+set -u
+results=$1
+mkdir -p "$results"
+. "$(dirname "$0")/vm_lib.sh"
+export DEBIAN_FRONTEND=noninteractive
+
+echo "== install =="
+check "dpkg -i installs the package" dpkg_ -i "$deb"
+check "the postinst created the user brake-gateway" getent passwd brake-gateway
+check "the unit is enabled" test "$(systemctl is-enabled "$unit")" = enabled
+check "it is not started before the operator starts it" test "$(prop ActiveState)" = inactive
+check "the configuration is a conffile in place" \
+  bash -c "dpkg-query -W -f='\${Conffiles}' brake-gateway | grep -q '$config' && test -s '$config'"
+uid=$(id -u brake-gateway) gid=$(id -g brake-gateway)
+priority=$(configured_priority)
+
+echo "== start, status, journal =="
+relax_watchdog 30s
+check "systemctl start returns after READY=1 with the unit active (running)" started
+sleep 1.5   # no train on the bus yet: its inputs go stale, a warning
+status=$(systemctl status --no-pager "$unit" 2>&1 | grep 'Status:')
+echo "systemctl status: $status"
+check "systemctl status shows the STATUS= text with mode and faults" \
+  grep -q -E 'Status: "mode=[a-z]+.* faults=[a-z_,]+' <<<"$status"
+logged() { journalctl -u "$unit" -p "$1..$1" -o cat | grep -q -E "$2"; }
+check "a warning is in the journal at priority warning" logged warning '^faults: ' 
+ip link set "$iface" down; sleep 0.5; ip link set "$iface" up; sleep 0.5
+check "an error is in the journal at priority err" logged err "CAN interface $iface is down"
+check "an info line is at priority info" logged info "^running on $iface: mode decel"
+
+echo "== the sandbox, observed from outside the process =="
+pid=$(main_pid)
+st=/proc/$pid/status
+check "runs as user brake-gateway ($uid)" grep -q -P "^Uid:\t$uid\t$uid\t$uid\t$uid$" "$st"
+check "and group brake-gateway ($gid)" grep -q -P "^Gid:\t$gid\t$gid\t$gid\t$gid$" "$st"
+for c in CapInh CapPrm CapEff CapBnd CapAmb; do
+  check "$c is empty" grep -q -P "^$c:\t0+$" "$st"
+done
+check "no new privileges" grep -q -P '^NoNewPrivs:\t1$' "$st"
+check "a seccomp filter is on" grep -q -P '^Seccomp:\t2$' "$st"
+check "a thread runs SCHED_FIFO at the configured priority $priority" test "$(fifo_threads "$pid" "$priority")" -ge 1
+locked=$(awk '/^VmLck:/ { print $2 }' "$st") rss=$(awk '/^VmRSS:/ { print $2 }' "$st")
+echo "VmLck $locked kB, VmRSS $rss kB"
+check "its memory is locked (VmLck covers VmRSS)" test "$locked" -ge "$rss"
+# Writes as the daemon's user in the daemon's own mount namespace.
+as_daemon() { nsenter -t "$pid" -m -- setpriv --reuid="$uid" --regid="$gid" --clear-groups "$@" 2>/dev/null; }
+cannot_write() { ! as_daemon touch "$1"; }
+for f in /etc/brake-gateway/probe /usr/probe /var/lib/probe /var/probe /probe /root/probe /home/probe /run/probe; do
+  check "cannot write $f" cannot_write "$f"
+done
+check "can write its state directory /var/lib/brake-gateway" as_daemon touch /var/lib/brake-gateway/probe
+private_tmp() { as_daemon touch "/tmp/probe-$$" && ! test -e "/tmp/probe-$$"; }
+check "its /tmp is its own" private_tmp
+# Socket calls made by the daemon itself (gdb runs them in the process).
+calls=$(gdb -q -batch -p "$pid" -ex 'call (int)socket(2, 1, 0)' -ex 'call (int)*((int*(*)(void))__errno_location)()' \
+  -ex 'call (int)socket(29, 3, 1)' 2>/dev/null | sed -n 's/^\$[0-9]* = //p' | tr '\n' ' ')
+echo "in the process: socket(AF_INET) errno and socket(AF_CAN): $calls"
+read -r inet inet_errno can_fd <<<"$calls"
+check "socket(AF_INET) fails with EAFNOSUPPORT in the daemon" test "${inet:-x}/${inet_errno:-x}" = -1/97
+check "socket(AF_CAN) succeeds in the daemon (the probe works)" test "${can_fd:--1}" -ge 0
+
+echo "== watchdog and Restart= with the train on the bus =="
+strict_watchdog
+systemctl restart "$unit"
+wait_until 10 running
+start_recorder restarts
+brake-plant --config "$config" --scenario friction-0.5 --json >"$results/plant.json" 2>"$results/plant.err" &
+plant=$!
+sleep 4
+restarted_after() { [ "$(prop NRestarts)" -gt "$1" ] && [ "$(main_pid)" != "$2" ] && running; }
+restarts=$(prop NRestarts) frozen=$(main_pid)
+kill -STOP "$frozen"
+check "a daemon frozen with SIGSTOP is restarted" wait_until 15 restarted_after "$restarts" "$frozen"
+check "the journal says the watchdog killed it" journal_says 'Watchdog timeout'
+sleep 2
+restarts=$(prop NRestarts) killed=$(main_pid)
+kill -KILL "$killed"
+check "a daemon killed with SIGKILL is restarted" wait_until 15 restarted_after "$restarts" "$killed"
+wait "$plant"; plant_rc=$?
+stop_recorder restarts
+cat "$results/plant.err"
+check "brake-plant stopped the train (exit 0)" test "$plant_rc" = 0
+check "its bogie units braked on local backup meanwhile" grep -q 'periods braked on local backup' "$results/plant.err"
+# Per restart (a gap of more than 0.3 s in GatewayStatus): was there backup
+# braking in the gap, and how long after the new instance's first frame did
+# every bogie leave backup?
+awk '{ t = substr($1, 2, length($1) - 2) + 0 }
+  $4 == "GatewayStatus" { if (last != "" && t - last > 0.3) { n++; start[n] = t; gap[n] = t - last; saw[n] = lastbackup > last; pending = n } last = t }
+  $4 ~ /^BogieFeedback_/ { state[$4] = /backup_active=1/; if (state[$4]) lastbackup = t
+    if (pending) { all = 1; for (k in state) if (state[k]) all = 0; if (all) { resume[pending] = t - start[pending]; pending = 0 } } }
+  END { for (i = 1; i <= n; i++) printf "%.2f %d %s\n", gap[i], saw[i], (i in resume) ? sprintf("%.3f", resume[i]) : "never" }' \
+  "$results/restarts.txt" >"$results/restarts.gaps"
+echo "restarts seen on the bus (gap s, backup in the gap, s until every bogie followed again):"; cat "$results/restarts.gaps"
+check "both restarts are seen on the bus" test "$(wc -l <"$results/restarts.gaps")" -ge 2
+while read -r gap saw resume; do
+  check "gap of $gap s: the bogie units braked on backup" test "$saw" = 1
+  check "gap of $gap s: closed loop back within 1 s ($resume s)" awk -v r="$resume" 'BEGIN { exit !(r != "never" && r <= 1.0) }'
+done <"$results/restarts.gaps"
+
+echo "== stop =="
+start_recorder stop
+check "systemctl stop" systemctl stop "$unit"
+stop_recorder stop
+last_status_offline() { grep ' GatewayStatus ' "$results/stop.txt" | tail -n 1 | grep -q 'mode=offline(0)'; }
+check "the last GatewayStatus on the bus says mode offline" last_status_offline
+check "the journal shows 0 loop allocations" no_loop_allocations
+
+echo "== a bad configuration =="
+cp "$config" "$results/good.toml"
+sed -i 's/^priority = 80 /priority = 200/' "$config"
+line=$(grep -n '^priority = 200' "$config" | cut -d: -f1)
+systemctl reset-failed "$unit" 2>/dev/null
+start_recorder bad-config
+start_fails() { ! systemctl start "$unit"; }
+check "systemctl start fails" start_fails
+failed() { [ "$(prop ActiveState)" = failed ]; }
+check "the unit ends failed (Restart= gives up)" wait_until 30 failed
+stop_recorder bad-config
+check "the journal names the file, line $line and key" journal_says "$config:$line.*priority"
+check "nothing was sent on the bus" test "$(gateway_frames bad-config)" = 0
+cp "$results/good.toml" "$config"
+systemctl reset-failed "$unit"
+
+echo "== upgrade, remove, purge =="
+echo "# the operator's note" >>"$config"
+check "the service is running before the upgrade" started
+before=$(main_pid)
+check "installing the package over itself needs no answer" dpkg_ -i "$deb"
+check "the operator's configuration is kept" grep -q "^# the operator's note" "$config"
+new_instance() { running && [ "$(main_pid)" != "$before" ]; }
+check "the running service was restarted onto the new binary" new_instance
+systemctl disable -q "$unit"
+dpkg_ -i "$deb"
+check "an upgrade keeps the unit disabled when the operator disabled it" test "$(systemctl is-enabled "$unit")" = disabled
+systemctl enable -q "$unit"
+check "dpkg -r removes the package" dpkg_ -r brake-gateway
+none_running() { ! grep -q -x brake-gatewayd /proc/[0-9]*/comm 2>/dev/null && ! systemctl is-active -q "$unit"; }
+check "no unit running after dpkg -r" none_running
+check "the configuration stays after dpkg -r" test -f "$config"
+check "dpkg -P purges it" dpkg_ -P brake-gateway
+check "no configuration after dpkg -P" test ! -e "$config"
+no_links() { ! ls /etc/systemd/system/*/"$unit" 2>/dev/null | grep -q . && ! test -L "/etc/systemd/system/$unit"; }
+check "no enablement or mask link after dpkg -P" no_links
+finish
