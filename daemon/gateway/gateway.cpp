@@ -13,7 +13,9 @@ static_assert(bp::kMaxCars == control::kMaxCars && bp::kBogiesPerCar == control:
 // The wire's counters are 8 bits wide and wrap.
 double wrapping(std::uint64_t count) { return static_cast<double>(count % 256); }
 
-bp::GatewayMode wire_mode(control::Mode mode) {
+}  // namespace
+
+bp::GatewayMode wire_mode(control::Mode mode) noexcept {
   switch (mode) {
     case control::Mode::nominal: return bp::GatewayMode::nominal;
     case control::Mode::decel: return bp::GatewayMode::decel;
@@ -22,8 +24,6 @@ bp::GatewayMode wire_mode(control::Mode mode) {
   }
   return bp::GatewayMode::nominal;
 }
-
-}  // namespace
 
 Gateway::Gateway(const control::Config& config, const Timeouts& timeouts)
     : controller_(config), inputs_(controller_.config().train, timeouts) {}

@@ -41,13 +41,37 @@ std::array<char, 256> fault_text(std::uint16_t flags) {
 
 }  // namespace
 
-GatewayService::GatewayService(boost::asio::io_context& io, const config::GatewayConfig& config, spdlog::logger& log)
+GatewayService::GatewayService(boost::asio::io_context& io, const config::GatewayConfig& config, spdlog::logger& log,
+                               const std::string& state_directory)
     : config_(config),
       log_(log),
       gateway_(config.control, config.timeouts),
       channel_(io, config.interface, input_filters(), socketcan::error_all),
       timer_(io, std::chrono::nanoseconds(std::llround(config.control.control.period_s * 1e9))),
-      period_s_(config.control.control.period_s) {}
+      period_s_(config.control.control.period_s) {
+  if (state_directory.empty()) {
+    log_.info("fault memory in RAM only: no state directory (--state-dir or systemd's STATE_DIRECTORY)");
+    fault_memory_.begin_cycle({});
+    return;
+  }
+  fault_store_.emplace(state_directory);
+  auto loaded = fault_store_->load();
+  if (!loaded.problem.empty())
+    log_.error("fault memory {} not used: {}; starting with an empty one", fault_store_->path(), loaded.problem);
+  if (loaded.skipped)
+    log_.warn("fault memory {}: {} records with codes this version does not know, dropped", fault_store_->path(),
+              loaded.skipped);
+  fault_memory_.begin_cycle(loaded.image);
+  std::size_t stored = 0, confirmed = 0;
+  for (const auto& r : fault_memory_.image().records) {
+    stored += r.occurrences > 0;
+    confirmed += (r.status & diagnostics::status_bit::confirmed) != 0;
+  }
+  log_.info("fault memory {}: operation cycle {}, {} DTCs stored, {} confirmed", fault_store_->path(),
+            fault_memory_.image().operation_cycle, stored, confirmed);
+  fault_writer_.emplace(*fault_store_, std::chrono::milliseconds(1000));
+  fault_writer_->publish(fault_memory_.image());  // the new cycle's status bits
+}
 
 long GatewayService::loop_allocations() const noexcept {
   return ready_ ? runtime::heap_allocations.load() - allocations_at_ready_ : 0;
@@ -120,6 +144,7 @@ void GatewayService::on_period(const runtime::Tick& tick) {
   channel_.drain();  // the newest inputs, also those the async read has not reached yet
   const auto frames = gateway_.step(now);
   if (channel_.up()) send(frames, now);
+  record_faults(now);
   report(now);
   if (!ready_) {
     ready_ = true;
@@ -188,6 +213,7 @@ void GatewayService::report(double now_s) {
     logged_rejections_ = rejected.total();
   }
 
+  report_fault_memory();
   if (now_s - last_status_s_ >= 1.0 || !ready_) {
     last_status_s_ = now_s;
     std::snprintf(status_text_.data(), status_text_.size(),
@@ -210,6 +236,27 @@ void GatewayService::report(double now_s) {
       periods_at_watchdog_ = periods_;
     }
   }
+}
+
+void GatewayService::record_faults(double now_s) {
+  const auto& train = config_.control.train;
+  const auto& inputs = gateway_.inputs().last_snapshot();
+  const auto& out = gateway_.outputs();
+  const auto active = diagnostics::active_dtcs(gateway_.fault_flags(), inputs, out.status, train);
+  const auto snapshot =
+      diagnostics::snapshot_of(inputs, out, static_cast<std::uint8_t>(gateway::wire_mode(out.status.mode)), train);
+  if (fault_memory_.update(active, snapshot, {now_s, runtime::wall_s()}) && fault_writer_)
+    fault_writer_->publish(fault_memory_.image());
+}
+
+void GatewayService::report_fault_memory() {
+  if (!fault_writer_) return;
+  const int err = fault_writer_->last_error();
+  if (err == logged_store_error_) return;
+  if (err) log_.error("fault memory {} not saved: {}; the last saved file stays, saving is retried", fault_store_->path(),
+                      std::strerror(err));
+  else log_.info("fault memory {} saved again", fault_store_->path());
+  logged_store_error_ = err;
 }
 
 void GatewayService::stop() {

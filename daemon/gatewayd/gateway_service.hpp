@@ -3,11 +3,15 @@
 // the periodic loop, fault reporting to the log and to systemd.
 #include <boost/asio/io_context.hpp>
 #include <cstdint>
+#include <optional>
+#include <string>
 #include <span>
 
 #include <spdlog/logger.h>
 
 #include "brake/config/gateway_config.hpp"
+#include "brake/diagnostics/fault_memory.hpp"
+#include "brake/diagnostics/fault_writer.hpp"
 #include "brake/gateway/gateway.hpp"
 #include "brake/runtime/can_channel.hpp"
 #include "brake/runtime/logging.hpp"
@@ -19,7 +23,10 @@ namespace brake::gatewayd {
 class GatewayService {
  public:
   // Opens the CAN interface: throws std::system_error naming it when it cannot.
-  GatewayService(boost::asio::io_context& io, const config::GatewayConfig& config, spdlog::logger& log);
+  // The fault memory is kept in `state_directory` (none: in memory only); its
+  // writer thread starts here, before the caller raises this thread to SCHED_FIFO.
+  GatewayService(boost::asio::io_context& io, const config::GatewayConfig& config, spdlog::logger& log,
+                 const std::string& state_directory);
 
   void start();
   // Sends the offline status frame and stops the loop.
@@ -36,6 +43,8 @@ class GatewayService {
   void send(std::span<const proto::Frame> frames, double now_s);
   void interface_lost();
   void report(double now_s);
+  void record_faults(double now_s);
+  void report_fault_memory();
 
   const config::GatewayConfig& config_;
   spdlog::logger& log_;
@@ -57,6 +66,11 @@ class GatewayService {
   std::uint64_t periods_at_watchdog_ = 0;
   std::array<char, 384> status_text_{};
   std::uint16_t logged_failed_bogies_ = 0;
+  // The fault memory, and where it is kept.
+  diagnostics::FaultMemory fault_memory_;
+  std::optional<diagnostics::FaultStore> fault_store_;
+  std::optional<diagnostics::FaultWriter> fault_writer_;
+  int logged_store_error_ = 0;
 };
 
 }  // namespace brake::gatewayd

@@ -4,6 +4,7 @@
 #include <boost/asio/signal_set.hpp>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <system_error>
 
 #include <CLI/CLI.hpp>
@@ -24,10 +25,15 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", BRAKE_VERSION);
   std::string config_file = kDefaultConfig, interface, mode;
   bool check_only = false, verbose = false;
+  // systemd's StateDirectory= sets STATE_DIRECTORY (a list when it names several).
+  const char* state_env = std::getenv("STATE_DIRECTORY");
+  std::string state_directory = state_env ? std::string(state_env).substr(0, std::string(state_env).find(':')) : "";
   app.add_option("--config", config_file, "Configuration file (TOML)")->capture_default_str();
   app.add_option("--interface", interface, "CAN interface, overriding can.interface");
   app.add_option("--mode", mode, "Control mode, overriding control.mode")
       ->check(CLI::IsMember(std::vector<std::string>(brake::control::kModeNames.begin(), brake::control::kModeNames.end())));
+  app.add_option("--state-dir", state_directory,
+                 "Where the fault memory is kept (default: $STATE_DIRECTORY; none: in RAM only)");
   app.add_flag("--check-config", check_only, "Validate the configuration and exit");
   app.add_flag("-v,--verbose", verbose, "Debug logging");
   CLI11_PARSE(app, argc, argv);
@@ -50,7 +56,7 @@ int main(int argc, char** argv) {
   auto log = brake::runtime::make_logger("brake-gatewayd", verbose);
   try {
     boost::asio::io_context io(1);
-    brake::gatewayd::GatewayService service(io, config, *log);
+    brake::gatewayd::GatewayService service(io, config, *log, state_directory);
     for (const auto& warning : brake::runtime::apply_realtime(
              {config.realtime.priority, config.realtime.cpu, config.realtime.lock_memory}))
       log->warn("{}", warning);

@@ -27,6 +27,12 @@ std::int64_t monotonic_ns() noexcept {
   return static_cast<std::int64_t>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
 }
 
+double wall_s() noexcept {
+  timespec t{};
+  clock_gettime(CLOCK_REALTIME, &t);
+  return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec) * 1e-9;
+}
+
 PeriodicTimer::PeriodicTimer(boost::asio::io_context& io, std::chrono::nanoseconds period)
     : fd_(io, make_timerfd()), period_(period) {}
 

@@ -16,6 +16,8 @@
 #include "brake/proto/dbc.hpp"
 #include "brake/proto/e2e.hpp"
 #include "brake/proto/names.hpp"
+#include "brake/proto/dtc.hpp"
+#include "fault_report.hpp"
 
 namespace bp = brake::proto;
 
@@ -224,6 +226,11 @@ int main(int argc, char** argv) {
   enc->add_option("--counter", counter, "Alive counter 0..15")->check(CLI::Range(0u, 15u));
 
   app.add_subcommand("dbc", "Print the DBC generated from the catalogue");
+  app.add_subcommand("dtc-table", "Print every diagnostic trouble code: code, name, sender, meaning, action");
+  auto* dtc = app.add_subcommand("dtc", "Print the DTCs stored in a fault memory file, with status and snapshot");
+  std::string fault_file = "/var/lib/brake-gateway/fault-memory.bin";
+  dtc->add_option("file", fault_file, "The gateway's fault memory")->capture_default_str();
+  dtc->add_flag("--json", json, "One JSON object per DTC");
 
   auto* bus = app.add_subcommand("busload", "Worst-case bus load of the periodic frame set");
   std::size_t cars = 2, motor_cars = 0;
@@ -240,6 +247,11 @@ int main(int argc, char** argv) {
     std::cout << bp::make_dbc();
     return 0;
   }
+  if (app.got_subcommand("dtc-table")) {
+    std::cout << bp::dtc_table();
+    return 0;
+  }
+  if (*dtc) return brakectl::print_fault_memory(fault_file, json);
   if (motor_cars == 0 || motor_cars > cars) motor_cars = cars;
   return busload(cars, motor_cars, period_ms, bitrate);
 }

@@ -45,4 +45,15 @@ load=$("$brakectl" busload --cars 8 --motor-cars 8 --period-ms 10 --bitrate 1000
 expect "$load" "total          36 frames/period    486000 bit/s  48.60 %"
 load=$("$brakectl" busload --cars 2 --motor-cars 1 --period-ms 10 --bitrate 500000)
 expect "$load" "total          11 frames/period    148500 bit/s  29.70 %"
+table=$("$brakectl" dtc-table)
+[ "$(wc -l <<<"$table")" = 57 ] || fail "dtc-table: a heading and 56 codes"
+expect "$table" "U1100-87  command_stale           train            yes      BrakeCommand older than timeouts.command_ms; full-service braking"
+expect "$table" "C111F-00  bogie_not_following     car 8 bogie 2"
+# A fault memory file that cannot be trusted is refused with the reason.
+if e=$("$brakectl" dtc /nonexistent/fault-memory.bin 2>&1); then fail "dtc on a missing file succeeded"; fi
+expect "$e" "cannot open /nonexistent/fault-memory.bin"
+printf 'BGFM\002\000%.0s' 1 >"$BASH_SOURCE.fm"; head -c 40 /dev/zero >>"$BASH_SOURCE.fm"
+if e=$("$brakectl" dtc "$BASH_SOURCE.fm" 2>&1); then fail "dtc on a version-2 file succeeded"; fi
+expect "$e" "written by a newer gateway (file version 2, this one reads 1)"
+rm -f "$BASH_SOURCE.fm"
 echo "brakectl: all checks passed"

@@ -112,6 +112,34 @@ last_status_offline() { grep ' GatewayStatus ' "$results/stop.txt" | tail -n 1 |
 check "the last GatewayStatus on the bus says mode offline" last_status_offline
 check "the journal shows 0 loop allocations" no_loop_allocations
 
+echo "== the fault memory =="
+fm=/var/lib/brake-gateway/fault-memory.bin
+brakectl dtc "$fm" >"$results/dtc.txt" 2>&1
+sed -n '1p; /^[UC][0-9A-F]\{4\}-/p' "$results/dtc.txt"
+whole() { brakectl dtc "$fm" >/dev/null 2>&1; }
+check "after the watchdog and SIGKILL the fault memory file is whole" whole
+cycles() { sed -n 's/.*operation cycle \([0-9]*\),.*/\1/p' "$results/dtc.txt"; }
+check "it counted every start as an operation cycle ($(cycles) >= 4)" test "$(cycles)" -ge 4
+check "it holds command_stale, stale at every start" grep -q '^U1100-87 command_stale (train): ' "$results/dtc.txt"
+not_refused() { ! journal_says 'fault memory .* not used'; }
+check "no start refused the file" not_refused
+# A full disk: the state directory on a 64 KiB tmpfs, filled.
+cp "$fm" "$results/fault-memory.saved"
+mount -t tmpfs -o size=64k tmpfs /var/lib/brake-gateway
+cp "$results/fault-memory.saved" "$fm"
+dd if=/dev/zero of=/var/lib/brake-gateway/filler bs=4k 2>/dev/null
+relax_watchdog 30s
+check "the service starts on a full state directory" started
+sleep 1; ip link set "$iface" down; sleep 0.3; ip link set "$iface" up   # an onset to save
+check "a save on the full disk is logged as an error" wait_until 10 journal_says 'fault memory .* not saved: No space left on device'
+check "the daemon runs on" running
+check "the last saved file is intact" whole
+rm /var/lib/brake-gateway/filler
+check "with space again it saves" wait_until 10 journal_says "fault memory $fm saved again"
+systemctl stop "$unit"
+strict_watchdog
+umount /var/lib/brake-gateway
+
 echo "== a bad configuration =="
 cp "$config" "$results/good.toml"
 sed -i 's/^priority = 80 /priority = 200/' "$config"

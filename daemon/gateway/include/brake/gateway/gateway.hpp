@@ -10,9 +10,13 @@
 #include "brake/control/controller.hpp"
 #include "brake/gateway/health.hpp"
 #include "brake/gateway/input_image.hpp"
+#include "brake/proto/catalogue.hpp"
 #include "brake/proto/frame.hpp"
 
 namespace brake::gateway {
+
+// GatewayStatus.mode of a control mode.
+proto::GatewayMode wire_mode(control::Mode mode) noexcept;
 
 class Gateway {
  public:

@@ -37,6 +37,8 @@ class InputImage {
   bool receive(const proto::Frame& frame, double now_s) noexcept;
   // The controller's inputs at `now_s`, with validity from the ages.
   const control::Inputs& snapshot(double now_s) noexcept;
+  // What the last snapshot() returned.
+  const control::Inputs& last_snapshot() const noexcept { return inputs_; }
   const RejectionCounts& rejections() const noexcept { return rejections_; }
 
  private:

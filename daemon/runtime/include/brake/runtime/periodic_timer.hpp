@@ -24,6 +24,8 @@ struct Tick {
 std::int64_t monotonic_ns() noexcept;
 timespec to_timespec(std::int64_t ns) noexcept;
 inline double monotonic_s() noexcept { return static_cast<double>(monotonic_ns()) * 1e-9; }
+// CLOCK_REALTIME: wall time for records a person reads later.
+double wall_s() noexcept;
 
 class PeriodicTimer {
  public:
