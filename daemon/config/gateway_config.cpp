@@ -69,6 +69,7 @@ const std::vector<std::string>& known_keys() {
     std::vector<std::string> k = {
         "can.interface",
         "realtime.priority", "realtime.cpu", "realtime.lock_memory",
+        "recorder.enabled", "recorder.before_s", "recorder.after_s", "recorder.max_files", "recorder.max_total_mib",
         "timeouts.command_ms", "timeouts.feedback_ms", "timeouts.ed_ms",
         "control.mode", "control.period_ms", "control.slide_rule",
         "train.cars[].motor", "train.cars[].tare_mass_kg", "train.cars[].aw3_payload_kg",
@@ -116,6 +117,11 @@ GatewayConfig parse_gateway_config(std::string_view toml_text, const std::string
   g.realtime.priority = static_cast<int>(r.integer("realtime.priority", g.realtime.priority, 0, 99));
   g.realtime.cpu = static_cast<int>(r.integer("realtime.cpu", g.realtime.cpu, -1, 1023));
   g.realtime.lock_memory = r.boolean("realtime.lock_memory", g.realtime.lock_memory);
+  g.recorder.enabled = r.boolean("recorder.enabled", g.recorder.enabled);
+  g.recorder.before_s = r.number("recorder.before_s", g.recorder.before_s, 1, 120);
+  g.recorder.after_s = r.number("recorder.after_s", g.recorder.after_s, 1, 120);
+  g.recorder.max_files = static_cast<int>(r.integer("recorder.max_files", g.recorder.max_files, 1, 1000));
+  g.recorder.max_total_mib = r.number("recorder.max_total_mib", g.recorder.max_total_mib, 1, 100000);
 
   auto& k = g.control.control;
   if (r.find("control.mode")) {

@@ -1,10 +1,13 @@
 #include "gateway_service.hpp"
 
+#include <algorithm>
 #include <cinttypes>
 #include <cstdio>
 #include <cstring>
 
+#include "brake/proto/busload.hpp"
 #include "brake/proto/catalogue.hpp"
+#include "brake/proto/dtc.hpp"
 #include "brake/runtime/alloc_counter.hpp"
 
 namespace brake::gatewayd {
@@ -71,10 +74,26 @@ GatewayService::GatewayService(boost::asio::io_context& io, const config::Gatewa
             fault_memory_.image().operation_cycle, stored, confirmed);
   fault_writer_.emplace(*fault_store_, std::chrono::milliseconds(1000));
   fault_writer_->publish(fault_memory_.image());  // the new cycle's status bits
+  if (!config.recorder.enabled) return;
+  diagnostics::BusRecorderConfig rc;
+  // The ring holds twice the gateway's own periodic frame set for the window:
+  // room for the other nodes on the bus.
+  const auto& train = config.control.train;
+  std::size_t motor_cars = 0;
+  for (std::size_t c = 0; c < train.car_count; ++c) motor_cars += train.cars[c].motor;
+  const auto frames = bp::periodic_busload(train.car_count, motor_cars, period_s_, 1e6).total.frames_per_period;
+  rc.max_frame_rate = std::max(1000.0, 2.0 * static_cast<double>(frames) / period_s_);
+  rc.before_s = config.recorder.before_s;
+  rc.after_s = config.recorder.after_s;
+  rc.max_files = static_cast<std::size_t>(config.recorder.max_files);
+  rc.max_bytes = static_cast<std::uintmax_t>(config.recorder.max_total_mib * 1024 * 1024);
+  recorder_.emplace(config.interface, state_directory + "/recordings", rc);
+  log_.info("event recorder: {} s before and {} s after each DTC onset or emergency, into {}", rc.before_s,
+            rc.after_s, recorder_->directory());
 }
 
 long GatewayService::loop_allocations() const noexcept {
-  return ready_ ? runtime::heap_allocations.load() - allocations_at_ready_ : 0;
+  return ready_ ? runtime::heap_allocations - allocations_at_ready_ : 0;
 }
 
 void GatewayService::start() {
@@ -148,7 +167,7 @@ void GatewayService::on_period(const runtime::Tick& tick) {
   report(now);
   if (!ready_) {
     ready_ = true;
-    allocations_at_ready_ = runtime::heap_allocations.load();
+    allocations_at_ready_ = runtime::heap_allocations;
     last_watchdog_s_ = now;
     log_.info("running on {}: mode {}, period {} ms, {} cars", channel_.interface(),
               mode_name(config_.control.control.mode), std::lround(period_s_ * 1e3), config_.control.train.car_count);
@@ -245,11 +264,33 @@ void GatewayService::record_faults(double now_s) {
   const auto active = diagnostics::active_dtcs(gateway_.fault_flags(), inputs, out.status, train);
   const auto snapshot =
       diagnostics::snapshot_of(inputs, out, static_cast<std::uint8_t>(gateway::wire_mode(out.status.mode)), train);
-  if (fault_memory_.update(active, snapshot, {now_s, runtime::wall_s()}) && fault_writer_)
+  const double wall = runtime::wall_s();
+  if (fault_memory_.update(active, snapshot, {now_s, wall}) && fault_writer_)
     fault_writer_->publish(fault_memory_.image());
+  if (recorder_) {
+    static constexpr auto kShortfall = bp::dtc_index(bp::dtc_spec("decel_shortfall"), 0);
+    const auto onsets = active & ~previous_dtcs_;
+    const bool emergency = out.emergency && !previous_emergency_;
+    if (onsets[kShortfall]) recorder_->trigger(diagnostics::RecordingTrigger::decel_shortfall, wall);
+    else if (emergency) recorder_->trigger(diagnostics::RecordingTrigger::emergency, wall);
+    else if (onsets.any()) recorder_->trigger(diagnostics::RecordingTrigger::dtc_onset, wall);
+  }
+  previous_dtcs_ = active;
+  previous_emergency_ = out.emergency;
 }
 
 void GatewayService::report_fault_memory() {
+  if (recorder_) {
+    if (const auto n = recorder_->written(); n != logged_recordings_) {
+      log_.info("event recording {} written to {} (trigger {})", n, recorder_->directory(),
+                diagnostics::trigger_name(recorder_->last_trigger()));
+      logged_recordings_ = n;
+    }
+    if (const int err = recorder_->last_error(); err != logged_recorder_error_) {
+      if (err) log_.error("event recorder: {}", std::strerror(err));
+      logged_recorder_error_ = err;
+    }
+  }
   if (!fault_writer_) return;
   const int err = fault_writer_->last_error();
   if (err == logged_store_error_) return;

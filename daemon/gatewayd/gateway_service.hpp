@@ -11,6 +11,7 @@
 
 #include "brake/config/gateway_config.hpp"
 #include "brake/diagnostics/fault_memory.hpp"
+#include "brake/diagnostics/bus_recorder.hpp"
 #include "brake/diagnostics/fault_writer.hpp"
 #include "brake/gateway/gateway.hpp"
 #include "brake/runtime/can_channel.hpp"
@@ -71,6 +72,12 @@ class GatewayService {
   std::optional<diagnostics::FaultStore> fault_store_;
   std::optional<diagnostics::FaultWriter> fault_writer_;
   int logged_store_error_ = 0;
+  // The event recorder: triggered by DTC onsets and an emergency demand.
+  std::optional<diagnostics::BusRecorder> recorder_;
+  diagnostics::ActiveDtcs previous_dtcs_;
+  bool previous_emergency_ = false;
+  std::uint64_t logged_recordings_ = 0;
+  int logged_recorder_error_ = 0;
 };
 
 }  // namespace brake::gatewayd

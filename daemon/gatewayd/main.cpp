@@ -56,6 +56,7 @@ int main(int argc, char** argv) {
   auto log = brake::runtime::make_logger("brake-gatewayd", verbose);
   try {
     boost::asio::io_context io(1);
+    brake::runtime::prepare_helper_threads();
     brake::gatewayd::GatewayService service(io, config, *log, state_directory);
     for (const auto& warning : brake::runtime::apply_realtime(
              {config.realtime.priority, config.realtime.cpu, config.realtime.lock_memory}))

@@ -4,11 +4,11 @@
 #include <new>
 
 namespace brake::runtime {
-std::atomic<long> heap_allocations{0};
+thread_local long heap_allocations = 0;
 }
 
 void* operator new(std::size_t size) {
-  brake::runtime::heap_allocations.fetch_add(1, std::memory_order_relaxed);
+  ++brake::runtime::heap_allocations;
   if (void* p = std::malloc(size ? size : 1)) return p;
   throw std::bad_alloc();
 }

@@ -1,5 +1,7 @@
 #include "brake/runtime/realtime.hpp"
 
+#include <malloc.h>
+#include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
 
@@ -7,6 +9,15 @@
 #include <cstring>
 
 namespace brake::runtime {
+
+void prepare_helper_threads() noexcept {
+  mallopt(M_ARENA_MAX, 1);
+  pthread_attr_t attr;
+  if (pthread_attr_init(&attr) != 0) return;
+  if (pthread_attr_setstacksize(&attr, 256 * 1024) == 0) pthread_setattr_default_np(&attr);
+  pthread_attr_destroy(&attr);
+}
+
 namespace {
 
 std::string refused(const std::string& what, int err) { return what + " refused (" + std::strerror(err) + "), running without it"; }

@@ -17,6 +17,7 @@
 #include "brake/proto/e2e.hpp"
 #include "brake/proto/names.hpp"
 #include "brake/proto/dtc.hpp"
+#include "events.hpp"
 #include "fault_report.hpp"
 
 namespace bp = brake::proto;
@@ -231,6 +232,9 @@ int main(int argc, char** argv) {
   std::string fault_file = "/var/lib/brake-gateway/fault-memory.bin";
   dtc->add_option("file", fault_file, "The gateway's fault memory")->capture_default_str();
   dtc->add_flag("--json", json, "One JSON object per DTC");
+  auto* events = app.add_subcommand("events", "List the event recordings (candump -L files) with trigger and time");
+  std::string events_dir = "/var/lib/brake-gateway/recordings";
+  events->add_option("dir", events_dir, "Where brake-gatewayd writes them")->capture_default_str();
 
   auto* bus = app.add_subcommand("busload", "Worst-case bus load of the periodic frame set");
   std::size_t cars = 2, motor_cars = 0;
@@ -252,6 +256,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (*dtc) return brakectl::print_fault_memory(fault_file, json);
+  if (*events) return brakectl::list_events(events_dir);
   if (motor_cars == 0 || motor_cars > cars) motor_cars = cars;
   return busload(cars, motor_cars, period_ms, bitrate);
 }

@@ -1,6 +1,9 @@
 #include "brake/proto/candump.hpp"
 
+#include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <cstdio>
 #include <charconv>
 #include <vector>
 
@@ -176,6 +179,23 @@ std::optional<CandumpLine> parse_candump_line(std::string_view text, std::string
     return parsed;
   }
   return parse_screen(std::move(tokens), std::move(line), error);
+}
+
+std::string format_candump_log(double time_s, std::string_view interface, const Frame& frame, bool error_frame) {
+  const auto seconds = static_cast<long long>(std::floor(time_s));
+  const auto micros = std::min(999999LL, static_cast<long long>(std::llround((time_s - static_cast<double>(seconds)) * 1e6)));
+  char stamp[40];
+  std::snprintf(stamp, sizeof stamp, "(%010lld.%06lld) ", seconds, micros);
+  std::string out = stamp;
+  out += interface;
+  out += ' ';
+  if (!error_frame) return out + format_cansend(frame);
+  char id[16];
+  std::snprintf(id, sizeof id, "%08X", 0x20000000u | (frame.id & 0x1FFFFFFFu));  // CAN_ERR_FLAG
+  Frame data = frame;
+  data.extended = true;
+  const auto text = format_cansend(data);
+  return out + id + text.substr(text.find('#'));
 }
 
 std::string format_cansend(const Frame& frame) {

@@ -17,9 +17,10 @@ brake_packages=(
 )
 # The sanitizer and fuzzing build (scripts/test, scripts/fuzz).
 sanitize_packages=(clang libclang-rt-14-dev)
-# Only the tests: Debian's package checker, groff to render the man pages, and
-# gdb, which makes socket calls inside the running daemon to see its sandbox.
-test_packages=(lintian groff-base gdb)
+# Only the tests: Debian's package checker, groff to render the man pages,
+# gdb, which makes socket calls inside the running daemon to see its sandbox,
+# and python-can, an independent reader of the event recordings.
+test_packages=(lintian groff-base gdb python3-can)
 sanitize_dir=${SANITIZE_BUILD_DIR:-$project/build-sanitize}
 tsan_dir=${TSAN_BUILD_DIR:-$project/build-tsan}
 

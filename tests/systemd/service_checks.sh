@@ -123,6 +123,30 @@ check "it counted every start as an operation cycle ($(cycles) >= 4)" test "$(cy
 check "it holds command_stale, stale at every start" grep -q '^U1100-87 command_stale (train): ' "$results/dtc.txt"
 not_refused() { ! journal_says 'fault memory .* not used'; }
 check "no start refused the file" not_refused
+
+echo "== the event recorder =="
+rec=/var/lib/brake-gateway/recordings
+brakectl events "$rec" | tee "$results/events.txt"
+check "recordings were written (DTC onsets at the starts and restarts)" test "$(grep -c '\.log$' "$results/events.txt")" -ge 1
+largest=$(ls -S "$rec"/*.log | head -n 1)
+cp "$largest" "$results/recording.log"
+decoded_clean() { brakectl decode "$1" 2>&1 >/dev/null | grep -q ' malformed=0$'; }
+check "brakectl decode reads the recording, no line malformed" decoded_clean "$results/recording.log"
+has_every_family() { for id in 100 200 300 400 500 501 502; do grep -q " $id#" "$1" || return 1; done; }
+check "it holds the train's frames and the gateway's own, every period" has_every_family "$results/recording.log"
+check "python-can reads it and converts it to ASC and BLF" /usr/bin/python3 "$(dirname "$0")/recording_check.py" \
+  "$results/recording.log" "$results"
+# canplayer replays 3 s of it onto can1; candump there sees the same frames.
+awk 'NR == 1 { t0 = substr($1, 2) + 0 } substr($1, 2) + 0 - t0 <= 3' "$results/recording.log" >"$results/excerpt.log"
+candump -L can1 >"$results/replayed.log" & replay_dump=$!
+sleep 0.3
+canplayer -I "$results/excerpt.log" can1=can0
+sleep 0.3; kill "$replay_dump"; wait "$replay_dump" 2>/dev/null
+frames_only() { awk '{ print $3 }' "$1"; }
+same_frames() { cmp -s <(frames_only "$results/excerpt.log") <(frames_only "$results/replayed.log"); }
+echo "replayed $(wc -l <"$results/replayed.log") of $(wc -l <"$results/excerpt.log") frames"
+check "canplayer replays it frame for frame" same_frames
+
 # A full disk: the state directory on a 64 KiB tmpfs, filled.
 cp "$fm" "$results/fault-memory.saved"
 mount -t tmpfs -o size=64k tmpfs /var/lib/brake-gateway
@@ -157,6 +181,7 @@ cp "$results/good.toml" "$config"
 systemctl reset-failed "$unit"
 
 echo "== upgrade, remove, purge =="
+relax_watchdog 30s   # a restart the watchdog made would look like the upgrade's
 echo "# the operator's note" >>"$config"
 check "the service is running before the upgrade" started
 before=$(main_pid)

@@ -13,4 +13,4 @@ mkdir -p "$work/layer/var/cache/brake-gateway-test"
 cp "$work"/pkg/brake-gateway_*.deb "$work/layer/var/cache/brake-gateway-test/brake-gateway.deb"
 results=$build/systemd-results/$name
 rm -rf "$results"
-exec "$src/tests/vm/run-in-vm" --systemd --layer "$work/layer" --ifaces can0 --timeout 600 "$@" -- "$checks" "$results"
+exec "$src/tests/vm/run-in-vm" --systemd --layer "$work/layer" --ifaces can0,can1 --timeout 600 "$@" -- "$checks" "$results"

@@ -98,3 +98,26 @@ TEST(Candump, EncodedFrameDecodesBackFromALogLine) {
   EXPECT_NEAR(d.values[bp::ed_feedback::ed_force_available], 80e3, 50);
   EXPECT_EQ(d.instance, 1);
 }
+
+TEST(Candump, TheRecorderWritesCandumpLogLinesThatParseBack) {
+  bp::Frame f;
+  f.id = 0x501;
+  f.len = 8;
+  f.data = {0x12, 0x34, 0, 0, 0, 0, 0xAB, 0xCD};
+  const auto text = bp::format_candump_log(1765836802.000002, "can0", f, false);
+  EXPECT_EQ(text, "(1765836802.000002) can0 501#123400000000ABCD");
+  std::string error;
+  const auto back = bp::parse_candump_line(text, error);
+  ASSERT_TRUE(back) << error;
+  EXPECT_EQ(back->frame, f);
+  // An error frame: its class bits with CAN_ERR_FLAG, as candump writes it.
+  bp::Frame e;
+  e.id = 0x40;  // bus-off
+  e.len = 8;
+  const auto err = bp::format_candump_log(12.5, "can0", e, true);
+  EXPECT_EQ(err, "(0000000012.500000) can0 20000040#0000000000000000");
+  const auto parsed = bp::parse_candump_line(err, error);
+  ASSERT_TRUE(parsed) << error;
+  EXPECT_TRUE(parsed->error_frame);
+  EXPECT_EQ(parsed->frame.id, 0x40u);
+}

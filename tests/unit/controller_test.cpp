@@ -399,7 +399,7 @@ TEST(Controller, StepAllocatesNothingAndIsDeterministicInEveryMode) {
     a.true_friction_motor = b.true_friction_motor = 0.45;
     a.config.control.mode = b.config.control.mode = mode;
     bc::Controller ca(a.config), cb(b.config);
-    const long before = brake::runtime::heap_allocations.load();
+    const long before = brake::runtime::heap_allocations;
     for (int k = 0; k < 50000; ++k) {
       if (k % 1500 == 0) a.speed = b.speed = 22.2;  // keep braking from speed, through every phase
       const auto& oa = ca.step(a.inputs());
@@ -409,7 +409,7 @@ TEST(Controller, StepAllocatesNothingAndIsDeterministicInEveryMode) {
       a.advance(oa);
       b.advance(ob);
     }
-    EXPECT_EQ(brake::runtime::heap_allocations.load() - before, 0) << bc::kModeNames[static_cast<std::size_t>(mode)];
+    EXPECT_EQ(brake::runtime::heap_allocations - before, 0) << bc::kModeNames[static_cast<std::size_t>(mode)];
   }
 }
 

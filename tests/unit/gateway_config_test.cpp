@@ -129,6 +129,7 @@ TEST(GatewayConfig, ErrorsNameFileLineAndKey) {
   EXPECT_EQ(error_of("[control]\n\nmode = \"fast\"\n"), "gw.toml:3: control.mode: expected nominal, decel, pi or adaptive");
   EXPECT_EQ(error_of("[brake]\nefficency = 0.9\n"), "gw.toml:2: brake.efficency: unknown key");
   EXPECT_EQ(error_of("[realtime]\npriority = 120\n"), "gw.toml:2: realtime.priority: must be between 0 and 99");
+  EXPECT_EQ(error_of("[recorder]\nafter_s = 0\n"), "gw.toml:2: recorder.after_s: must be between 1 and 120");
   EXPECT_EQ(error_of("[timeouts]\nfeedback_ms = 5\n"), "gw.toml:2: timeouts.feedback_ms: shorter than one control period");
   // validate()'s engineering limits point at the key's line too, per car.
   EXPECT_EQ(error_of("[[train.cars]]\nmotor = true\n[[train.cars]]\nmotor = false\ntare_mass_kg = 500\n"),

@@ -225,14 +225,14 @@ TEST(Gateway, APeriodAllocatesNothing) {
   bg::Gateway gateway(train.config, {});
   train.send_to(gateway, 0);
   gateway.step(0);
-  const long before = brake::runtime::heap_allocations.load();
+  const long before = brake::runtime::heap_allocations;
   double now = 0;
   for (int k = 0; k < 10000; ++k, now += kPeriod) {
     for (int s = 0; s < 10; ++s) train.model.step(train.bus.targets(now));
     train.send_to(gateway, now);
     for (const auto& f : gateway.step(now)) train.bus.receive(f, now);
   }
-  EXPECT_EQ(brake::runtime::heap_allocations.load() - before, 0);
+  EXPECT_EQ(brake::runtime::heap_allocations - before, 0);
 }
 
 TEST(TrainBus, BogieUnitsGoToBackupWhenTargetsAreOlderThan25ms) {

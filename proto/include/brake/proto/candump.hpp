@@ -23,6 +23,9 @@ std::optional<CandumpLine> parse_candump_line(std::string_view line, std::string
 
 // "123#0011223344556677" / "12345678#..." (cansend and candump -L syntax, upper-case hex).
 std::string format_cansend(const Frame& frame);
+// One line of `candump -L`: "(1702670000.123456) can0 123#0011". An error
+// frame carries its class bits in frame.id and is written with CAN_ERR_FLAG.
+std::string format_candump_log(double time_s, std::string_view interface, const Frame& frame, bool error_frame);
 // Parses cansend syntax ("123#DEADBEEF", "1234ABCD#", "123#R"); nullopt and error when malformed.
 std::optional<CandumpLine> parse_cansend(std::string_view text, std::string& error);
 

@@ -18,9 +18,19 @@ struct Realtime {
   bool lock_memory = true;   // mlockall(MCL_CURRENT | MCL_FUTURE)
 };
 
+// The event recorder (diagnosis.md): kept in the state directory's recordings/.
+struct Recorder {
+  bool enabled = true;
+  double before_s = 20;       // bus history kept ahead of a trigger
+  double after_s = 10;        // and recorded after it
+  int max_files = 20;         // the oldest recordings go first
+  double max_total_mib = 200;
+};
+
 struct GatewayConfig {
   std::string interface = "can0";
   Realtime realtime;
+  Recorder recorder;
   gateway::Timeouts timeouts;
   control::Config control = control::paper_test_train();
 };

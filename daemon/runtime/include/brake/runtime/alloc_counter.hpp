@@ -1,10 +1,9 @@
 #pragma once
-// Counts the heap allocations of the whole program: linking the
-// brake_alloc_counter object library replaces the global operator new. The
-// daemon reports the count of its running loop, tests assert a hot path
-// allocates nothing. The cost is one relaxed atomic increment per allocation.
-#include <atomic>
-
+// Counts the heap allocations of each thread: linking the brake_alloc_counter
+// object library replaces the global operator new. The daemon reports the
+// count of its running loop (its helper threads, which may allocate, are not
+// in it), tests assert a hot path allocates nothing. The cost is one
+// thread-local increment per allocation.
 namespace brake::runtime {
-extern std::atomic<long> heap_allocations;
+extern thread_local long heap_allocations;
 }

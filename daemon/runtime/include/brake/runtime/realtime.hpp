@@ -16,4 +16,10 @@ struct RealtimeRequest {
 
 std::vector<std::string> apply_realtime(const RealtimeRequest& request);
 
+// Before the helper threads start: they get 256 KiB stacks and share the main
+// malloc arena, so that mlockall locks what the process uses, not 8 MiB of
+// stack and a 64 MiB arena reservation per thread (which RLIMIT_MEMLOCK
+// counts and refuses).
+void prepare_helper_threads() noexcept;
+
 }  // namespace brake::runtime
