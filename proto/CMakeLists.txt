@@ -3,7 +3,7 @@ add_library(brake_proto
 target_include_directories(brake_proto PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(brake_proto PRIVATE brake_warnings)
 
-add_executable(brakectl brakectl/main.cpp brakectl/events.cpp brakectl/fault_report.cpp)
-target_link_libraries(brakectl PRIVATE brake_proto brake_diagnostics brake_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_executable(brakectl brakectl/main.cpp brakectl/events.cpp brakectl/fault_report.cpp brakectl/monitor.cpp)
+target_link_libraries(brakectl PRIVATE brake_proto brake_diagnostics brake_socketcan brake_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
 install(TARGETS brakectl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES brake.dbc DESTINATION ${CMAKE_INSTALL_DATADIR}/brake-gateway)

@@ -19,6 +19,7 @@
 #include "brake/proto/dtc.hpp"
 #include "events.hpp"
 #include "fault_report.hpp"
+#include "monitor.hpp"
 
 namespace bp = brake::proto;
 
@@ -232,6 +233,12 @@ int main(int argc, char** argv) {
   std::string fault_file = "/var/lib/brake-gateway/fault-memory.bin";
   dtc->add_option("file", fault_file, "The gateway's fault memory")->capture_default_str();
   dtc->add_flag("--json", json, "One JSON object per DTC");
+  auto* mon = app.add_subcommand("monitor", "A live view of the train as the bus shows it (interface or candump -L)");
+  std::string monitor_interface;
+  double every_s = 0.25;
+  mon->add_option("--interface", monitor_interface, "Read this CAN interface (default: candump -L from FILE or stdin)");
+  mon->add_option("file", file, "candump -L output; '-' or none for stdin");
+  mon->add_option("--every", every_s, "Seconds of bus time between views")->check(CLI::Range(0.01, 60.0));
   auto* events = app.add_subcommand("events", "List the event recordings (candump -L files) with trigger and time");
   std::string events_dir = "/var/lib/brake-gateway/recordings";
   events->add_option("dir", events_dir, "Where brake-gatewayd writes them")->capture_default_str();
@@ -257,6 +264,7 @@ int main(int argc, char** argv) {
   }
   if (*dtc) return brakectl::print_fault_memory(fault_file, json);
   if (*events) return brakectl::list_events(events_dir);
+  if (*mon) return brakectl::monitor(monitor_interface, file, every_s);
   if (motor_cars == 0 || motor_cars > cars) motor_cars = cars;
   return busload(cars, motor_cars, period_ms, bitrate);
 }

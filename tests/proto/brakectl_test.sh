@@ -56,4 +56,22 @@ printf 'BGFM\002\000%.0s' 1 >"$BASH_SOURCE.fm"; head -c 40 /dev/zero >>"$BASH_SO
 if e=$("$brakectl" dtc "$BASH_SOURCE.fm" 2>&1); then fail "dtc on a version-2 file succeeded"; fi
 expect "$e" "written by a newer gateway (file version 2, this one reads 1)"
 rm -f "$BASH_SOURCE.fm"
+
+# monitor: the newest values of a candump -L stream, one view at its end
+# (not a terminal: no ANSI codes).
+log=""
+for t in 1 2 3; do
+  log+="(10.0$t) can0 $("$brakectl" encode --counter "$t" BogieFeedback_C1B2 axle1_speed=20 axle2_speed=19.5 \
+        cylinder_pressure=250000 load_pressure=480000 backup_active=1)"$'\n'
+  log+="(10.0$t) can0 $("$brakectl" encode --counter "$t" GatewayStatus mode=decel beta_hat=0.021 \
+        target_decel=0.95 measured_decel=0.93 brake_active=1)"$'\n'
+done
+log+="(10.04) can0 $("$brakectl" encode --counter 9 GatewayStatus mode=decel)"$'\n'  # counter skipped: rejected
+view=$("$brakectl" monitor --every 60 <<<"$log")
+expect "$view" "brake-gateway on the bus at 10.04 s: 7 frames, 1 E2E errors, 0 unknown"
+expect "$view" "gateway: mode decel  beta_hat +0.021 (final +0.000)  target 0.95  measured 0.93 m/s^2  braking yes"
+expect "$view" "  1     2    72.0   70.2       -       250       480  - -  BACKUP"
+expect "$view" "BogieFeedback_C1B2 100/0"
+expect "$view" "GatewayStatus 100/1"
+grep -q $'\x1b' <<<"$view" && fail "monitor wrote ANSI codes to a pipe"
 echo "brakectl: all checks passed"
