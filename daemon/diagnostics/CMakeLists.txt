@@ -2,7 +2,7 @@
 # snapshots), its file format and the event recorder's window, all pure; and
 # their I/O shells, the store and writer thread of the fault memory and the
 # bus recorder thread (brake-gatewayd, brakectl and the tests).
-add_library(brake_diagnostics fault_memory.cpp fault_memory_file.cpp event_recorder.cpp)
+add_library(brake_diagnostics fault_memory.cpp fault_memory_file.cpp event_recorder.cpp utc_text.cpp)
 target_include_directories(brake_diagnostics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(brake_diagnostics PUBLIC brake_control brake_proto PRIVATE brake_warnings Boost::headers)
 

@@ -9,12 +9,12 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <ctime>
 #include <filesystem>
 #include <memory>
 #include <system_error>
 #include <vector>
 
+#include "brake/diagnostics/utc_text.hpp"
 #include "brake/proto/candump.hpp"
 #include "brake/socketcan/can_socket.hpp"
 
@@ -28,15 +28,6 @@ double wall_now_s() {
   timespec t{};
   clock_gettime(CLOCK_REALTIME, &t);
   return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec) * 1e-9;
-}
-
-std::string file_stamp(double wall_s) {
-  const auto t = static_cast<std::time_t>(std::floor(wall_s));
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y%m%dT%H%M%SZ", &tm);
-  return text;
 }
 
 // Whole, durable, or not at all: a reader never sees half a recording.
@@ -133,7 +124,7 @@ void BusRecorder::write_recording() {
     text += proto::format_candump_log(f.time_s, interface_, f.frame, f.error_frame);
     text += '\n';
   });
-  const auto path = directory_ + "/" + file_stamp(window.trigger_s) + "-" + trigger_name(window.why) + ".log";
+  const auto path = directory_ + "/" + utc_text(window.trigger_s, true) + "-" + trigger_name(window.why) + ".log";
   // Made here, not at start: a full or read-only disk costs recordings, never the start.
   std::error_code ec;
   fs::create_directories(directory_, ec);

@@ -1,7 +1,5 @@
 #include "fault_report.hpp"
 
-#include <cmath>
-#include <ctime>
 #include <fstream>
 #include <iostream>
 #include <iterator>
@@ -10,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "brake/diagnostics/fault_memory_file.hpp"
+#include "brake/diagnostics/utc_text.hpp"
 
 namespace brakectl {
 
@@ -18,14 +17,7 @@ namespace {
 namespace bd = brake::diagnostics;
 namespace bp = brake::proto;
 
-std::string utc(double wall_s) {
-  const auto t = static_cast<std::time_t>(std::floor(wall_s));
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return text;
-}
+std::string utc(double wall_s) { return bd::utc_text(wall_s); }
 
 std::string status_text(std::uint8_t status) {
   std::string out;

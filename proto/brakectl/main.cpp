@@ -18,6 +18,7 @@
 #include "brake/proto/names.hpp"
 #include "brake/proto/dtc.hpp"
 #include "events.hpp"
+#include "input.hpp"
 #include "fault_report.hpp"
 #include "monitor.hpp"
 
@@ -118,18 +119,12 @@ class Decoder {
 };
 
 int decode(const std::string& file, bool json, bool strict) {
-  std::ifstream in;
-  if (!file.empty() && file != "-") {
-    in.open(file);
-    if (!in) {
-      std::cerr << "brakectl: cannot open " << file << "\n";
-      return 2;
-    }
-  }
-  std::istream& input = in.is_open() ? in : std::cin;
+  std::ifstream storage;
+  auto* input = brakectl::open_input(file, storage);
+  if (!input) return 2;
   Decoder decoder(json);
   std::string text;
-  for (std::size_t number = 1; std::getline(input, text); ++number) decoder.line(text, number);
+  for (std::size_t number = 1; std::getline(*input, text); ++number) decoder.line(text, number);
   const auto& s = decoder.stats();
   std::cerr << "brakectl: frames=" << s.frames << " decoded=" << s.decoded << " unknown=" << s.unknown
             << " e2e_errors=" << s.e2e_errors << " malformed=" << s.malformed << "\n";

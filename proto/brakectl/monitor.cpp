@@ -17,6 +17,7 @@
 #include "brake/proto/e2e.hpp"
 #include "brake/proto/names.hpp"
 #include "brake/socketcan/can_socket.hpp"
+#include "input.hpp"
 
 namespace brakectl {
 
@@ -188,17 +189,11 @@ int monitor(const std::string& interface, const std::string& file, double every_
       show_if_due();
     }
   }
-  std::ifstream in;
-  if (!file.empty() && file != "-") {
-    in.open(file);
-    if (!in) {
-      std::cerr << "brakectl: cannot open " << file << "\n";
-      return 2;
-    }
-  }
-  std::istream& input = in.is_open() ? in : std::cin;
+  std::ifstream storage;
+  auto* input = open_input(file, storage);
+  if (!input) return 2;
   std::string text, error;
-  while (std::getline(input, text)) {
+  while (std::getline(*input, text)) {
     if (const auto line = bp::parse_candump_line(text, error)) {
       view.frame(*line);
       show_if_due();

@@ -2,8 +2,9 @@
 # The service as an operator meets it, under systemd as PID 1 in the test VM
 # (run by service_test.sh through tests/vm/run-in-vm --systemd): install the
 # package, start, status, journal, the sandbox observed from outside the
-# process, the watchdog and Restart= with brake-plant closing the loop, a bad
-# configuration, stop, upgrade, remove and purge.
+# process, the watchdog and Restart= with brake-plant closing the loop, stop,
+# the fault memory across restarts and on a full disk, the event recordings
+# read by other tools, a bad configuration, upgrade, remove and purge.
 #   service_checks.sh RESULTS_DIR
 set -u
 results=$1
