@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <cstdarg>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -24,6 +25,15 @@ namespace brakectl {
 namespace {
 
 namespace bp = brake::proto;
+
+[[gnu::format(printf, 2, 3)]] void append(std::string& out, const char* format, ...) {
+  char line[256];
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(line, sizeof line, format, args);
+  va_end(args);
+  out += line;
+}
 
 // The newest values of every message instance, and how often and how well it came.
 class TrainView {
@@ -53,39 +63,34 @@ class TrainView {
 
   std::string render() const {
     std::string out;
-    auto add = [&](const char* format, auto... args) {
-      char line[256];
-      std::snprintf(line, sizeof line, format, args...);
-      out += line;
-    };
-    add("brake-gateway on the bus at %.2f s: %zu frames, %zu E2E errors, %zu unknown\n", last_s_, frames_, e2e_errors_,
+    append(out, "brake-gateway on the bus at %.2f s: %zu frames, %zu E2E errors, %zu unknown\n", last_s_, frames_, e2e_errors_,
         unknown_);
     if (const auto* g = values(bp::MessageKind::gateway_status, 0)) {
       namespace s = bp::gateway_status;
-      add("gateway: mode %s%s  beta_hat %+.3f (final %+.3f)  target %.2f  measured %.2f m/s^2  braking %s\n",
+      append(out, "gateway: mode %s%s  beta_hat %+.3f (final %+.3f)  target %.2f  measured %.2f m/s^2  braking %s\n",
           name_of(bp::kGatewayModeNames, (*g)[s::mode]), (*g)[s::degraded] > 0 ? " (degraded)" : "", (*g)[s::beta_hat],
           (*g)[s::beta_hat_final], (*g)[s::target_decel], (*g)[s::measured_decel],
           (*g)[s::brake_active] > 0 ? "yes" : "no");
     } else {
-      add("gateway: no GatewayStatus\n");
+      append(out, "gateway: no GatewayStatus\n");
     }
     if (const auto* h = values(bp::MessageKind::gateway_health, 0)) {
       namespace s = bp::gateway_health;
       std::string faults;
       for (const auto& bit : bp::kFaultBitNames)
         if (static_cast<unsigned>((*h)[s::fault_flags]) & (1u << bit.value)) faults += " " + std::string(bit.name);
-      add("faults:%s  (rejected %.0f, overruns %.0f, bus errors %.0f, dropped %.0f, restarts %.0f; 8-bit counters)\n",
+      append(out, "faults:%s  (rejected %.0f, overruns %.0f, bus errors %.0f, dropped %.0f, restarts %.0f; 8-bit counters)\n",
           faults.empty() ? " none" : faults.c_str(), (*h)[s::rejected_frames], (*h)[s::overruns], (*h)[s::bus_errors],
           (*h)[s::tx_dropped], (*h)[s::restarts]);
     }
     if (const auto* c = values(bp::MessageKind::brake_command, 0)) {
       namespace s = bp::brake_command;
-      add("command: %s  service level %.0f %%  ATO target %.2f m/s^2%s\n", name_of(bp::kBrakeModeNames, (*c)[s::brake_mode]),
+      append(out, "command: %s  service level %.0f %%  ATO target %.2f m/s^2%s\n", name_of(bp::kBrakeModeNames, (*c)[s::brake_mode]),
           (*c)[s::service_level], (*c)[s::ato_target_decel], (*c)[s::emergency_traction] > 0 ? "  emergency traction" : "");
     } else {
-      add("command: no BrakeCommand\n");
+      append(out, "command: no BrakeCommand\n");
     }
-    add("car bogie  axle km/h     target  cylinder  load kPa  slide  backup   ED request/achieved/available kN\n");
+    append(out, "car bogie  axle km/h     target  cylinder  load kPa  slide  backup   ED request/achieved/available kN\n");
     for (std::size_t b = 0; b < bp::kMaxBogies; ++b) {
       const auto* f = values(bp::MessageKind::bogie_feedback, b);
       if (!f) continue;
@@ -99,20 +104,20 @@ class TrainView {
       if (t)
         std::snprintf(target, sizeof target, "%.0f",
                       (*t)[b % 2 ? ct::bogie2_target_pressure : ct::bogie1_target_pressure] * 1e-3);
-      add("%3zu %5zu  %6.1f %6.1f  %6s  %8.0f  %8.0f  %s %s  %-6s",
+      append(out, "%3zu %5zu  %6.1f %6.1f  %6s  %8.0f  %8.0f  %s %s  %-6s",
           car + 1, b % bp::kBogiesPerCar + 1, (*f)[s::axle1_speed] * 3.6, (*f)[s::axle2_speed] * 3.6, target,
           (*f)[s::cylinder_pressure] * 1e-3, (*f)[s::load_pressure] * 1e-3, (*f)[s::axle1_slide] > 0 ? "S" : "-",
           (*f)[s::axle2_slide] > 0 ? "S" : "-", (*f)[s::backup_active] > 0 ? "BACKUP" : "-");
       if (b % bp::kBogiesPerCar == 0 && (ed || t))
-        add("   %5.1f/%5.1f/%5.1f", t ? (*t)[ct::ed_force_request] * 1e-3 : 0.0, ed ? (*ed)[ef::ed_force_achieved] * 1e-3 : 0.0,
+        append(out, "   %5.1f/%5.1f/%5.1f", t ? (*t)[ct::ed_force_request] * 1e-3 : 0.0, ed ? (*ed)[ef::ed_force_achieved] * 1e-3 : 0.0,
             ed ? (*ed)[ef::ed_force_available] * 1e-3 : 0.0);
       out += "\n";
     }
-    add("senders (frames/s over the last 16, E2E errors):");
+    append(out, "senders (frames/s over the last 16, E2E errors):");
     for (const auto& [k, s] : senders_) {
       const auto n = std::min<std::size_t>(s.count, s.times.size());
       const double span = n > 1 ? s.times[(s.count - 1) % s.times.size()] - s.times[(s.count - n) % s.times.size()] : 0;
-      add(" %s %.0f/%zu", k.c_str(), span > 0 ? static_cast<double>(n - 1) / span : 0.0, s.e2e_errors);
+      append(out, " %s %.0f/%zu", k.c_str(), span > 0 ? static_cast<double>(n - 1) / span : 0.0, s.e2e_errors);
     }
     out += "\n";
     return out;
