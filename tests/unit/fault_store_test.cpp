@@ -100,24 +100,28 @@ TEST_F(FaultStoreTest, KilledWithSigkillDuringSavesTheFileIsTheLastOrTheOneBeing
       }
     }
     close(acks[1]);
-    std::this_thread::sleep_for(std::chrono::microseconds(std::uniform_int_distribution<int>(500, 20000)(random)));
+    // Killed at a random moment after its first save, which it waits for: each
+    // run saves, however slow the machine.
+    std::uint64_t s;
+    const bool saved = read(acks[0], &s, sizeof s) == sizeof s;
+    std::this_thread::sleep_for(std::chrono::microseconds(std::uniform_int_distribution<int>(0, 20000)(random)));
     kill(child, SIGKILL);
     int status = 0;
     waitpid(child, &status, 0);
-    ASSERT_TRUE(WIFSIGNALED(status)) << "the writer failed on its own: " << WEXITSTATUS(status);
-    std::uint64_t s;
+    ASSERT_TRUE(saved && WIFSIGNALED(status)) << "the writer failed on its own: " << WEXITSTATUS(status);
+    acknowledged = s;
     while (read(acks[0], &s, sizeof s) == sizeof s) acknowledged = s;
     close(acks[0]);
     const auto loaded = bd::FaultStore(dir_).load();
     ASSERT_EQ(loaded.problem, "") << "run " << run;
-    if (!loaded.found) continue;  // killed before its first save
+    ASSERT_TRUE(loaded.found);
     // At most the save under way when it died is lost or already there.
     EXPECT_GE(loaded.image.sequence, acknowledged) << "run " << run;
     EXPECT_LE(loaded.image.sequence, acknowledged + 1) << "run " << run;
     EXPECT_EQ(loaded.image, image(loaded.image.sequence));
     acknowledged = loaded.image.sequence;
   }
-  EXPECT_GT(acknowledged, 25u) << "the runs saved something";
+  EXPECT_GE(acknowledged, 25u) << "every run saved at least once";
 }
 
 TEST_F(FaultStoreTest, TheWriterSavesTheNewestImageAndOnceMoreWhenItStops) {
