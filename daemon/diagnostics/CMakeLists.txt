@@ -8,4 +8,4 @@ target_link_libraries(brake_diagnostics PUBLIC brake_control brake_proto PRIVATE
 
 find_package(Threads REQUIRED)
 add_library(brake_diagnostics_io fault_store.cpp fault_writer.cpp bus_recorder.cpp)
-target_link_libraries(brake_diagnostics_io PUBLIC brake_diagnostics brake_socketcan Threads::Threads PRIVATE brake_warnings)
+target_link_libraries(brake_diagnostics_io PUBLIC brake_diagnostics brake_socketcan Threads::Threads PRIVATE brake_runtime brake_warnings)

@@ -16,6 +16,7 @@
 
 #include "brake/diagnostics/utc_text.hpp"
 #include "brake/proto/candump.hpp"
+#include "brake/runtime/periodic_timer.hpp"
 #include "brake/socketcan/can_socket.hpp"
 
 namespace brake::diagnostics {
@@ -23,12 +24,6 @@ namespace brake::diagnostics {
 namespace {
 
 namespace fs = std::filesystem;
-
-double wall_now_s() {
-  timespec t{};
-  clock_gettime(CLOCK_REALTIME, &t);
-  return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec) * 1e-9;
-}
 
 // Whole, durable, or not at all: a reader never sees half a recording.
 int write_file(const std::string& path, const std::string& text) {
@@ -74,7 +69,7 @@ void BusRecorder::run() {
   double next_open_s = 0;
   for (;;) {
     const bool stopping = stop_.load();
-    const double now = wall_now_s();
+    const double now = runtime::wall_s();
     if (!socket && now >= next_open_s) {
       try {
         socket = std::make_unique<socketcan::CanSocket>(interface_, std::span<const socketcan::Filter>{},
@@ -111,7 +106,7 @@ void BusRecorder::run() {
     if (const auto why = pending_.exchange(RecordingTrigger::none, std::memory_order_acquire);
         why != RecordingTrigger::none)
       recorder_.trigger(why, trigger_s_.load(std::memory_order_relaxed));
-    if (recorder_.window() && (stopping || recorder_.complete(wall_now_s()))) write_recording();
+    if (recorder_.window() && (stopping || recorder_.complete(runtime::wall_s()))) write_recording();
     if (stopping) return;
   }
 }

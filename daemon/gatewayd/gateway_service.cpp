@@ -79,9 +79,7 @@ GatewayService::GatewayService(boost::asio::io_context& io, const config::Gatewa
   // The ring holds twice the gateway's own periodic frame set for the window:
   // room for the other nodes on the bus.
   const auto& train = config.control.train;
-  std::size_t motor_cars = 0;
-  for (std::size_t c = 0; c < train.car_count; ++c) motor_cars += train.cars[c].motor;
-  const auto frames = bp::periodic_busload(train.car_count, motor_cars, period_s_, 1e6).total.frames_per_period;
+  const auto frames = bp::periodic_busload(train.car_count, train.motor_count(), period_s_, 1e6).total.frames_per_period;
   rc.max_frame_rate = std::max(1000.0, 2.0 * static_cast<double>(frames) / period_s_);
   rc.before_s = config.recorder.before_s;
   rc.after_s = config.recorder.after_s;
@@ -232,7 +230,7 @@ void GatewayService::report(double now_s) {
     logged_rejections_ = rejected.total();
   }
 
-  report_fault_memory();
+  report_diagnostics();
   if (now_s - last_status_s_ >= 1.0 || !ready_) {
     last_status_s_ = now_s;
     std::snprintf(status_text_.data(), status_text_.size(),
@@ -279,7 +277,7 @@ void GatewayService::record_faults(double now_s) {
   previous_emergency_ = out.emergency;
 }
 
-void GatewayService::report_fault_memory() {
+void GatewayService::report_diagnostics() {
   if (recorder_) {
     if (const auto n = recorder_->written(); n != logged_recordings_) {
       log_.info("event recording {} written to {} (trigger {})", n, recorder_->directory(),

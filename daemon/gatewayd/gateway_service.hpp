@@ -45,7 +45,7 @@ class GatewayService {
   void interface_lost();
   void report(double now_s);
   void record_faults(double now_s);
-  void report_fault_memory();
+  void report_diagnostics();
 
   const config::GatewayConfig& config_;
   spdlog::logger& log_;
