@@ -1,6 +1,19 @@
 #include "brake/config/gateway_config.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <array>
+#include <boost/crc.hpp>
+#include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "brake/proto/catalogue.hpp"
+#include "brake/proto/uds.hpp"
 
 namespace brake::config {
 namespace {
@@ -70,6 +83,7 @@ const std::vector<std::string>& known_keys() {
         "can.interface",
         "realtime.priority", "realtime.cpu", "realtime.lock_memory",
         "recorder.enabled", "recorder.before_s", "recorder.after_s", "recorder.max_files", "recorder.max_total_mib",
+        "uds.enabled", "uds.request_id", "uds.response_id", "uds.session_timeout_s", "uds.secret_file",
         "timeouts.command_ms", "timeouts.feedback_ms", "timeouts.ed_ms",
         "control.mode", "control.period_ms", "control.slide_rule",
         "train.cars[].motor", "train.cars[].tare_mass_kg", "train.cars[].aw3_payload_kg",
@@ -122,6 +136,23 @@ GatewayConfig parse_gateway_config(std::string_view toml_text, const std::string
   g.recorder.after_s = r.number("recorder.after_s", g.recorder.after_s, 1, 120);
   g.recorder.max_files = static_cast<int>(r.integer("recorder.max_files", g.recorder.max_files, 1, 1000));
   g.recorder.max_total_mib = r.number("recorder.max_total_mib", g.recorder.max_total_mib, 1, 100000);
+
+  g.uds.enabled = r.boolean("uds.enabled", g.uds.enabled);
+  auto uds_id = [&](const char* key, std::uint32_t fallback) {
+    const auto id = static_cast<std::uint32_t>(r.integer(key, fallback, 0, 0x7FF));
+    if (const auto a = proto::find_address(id, false))
+      r.fail(key, "an ID the brake protocol uses (" + std::string(a->message->name) + ")");
+    return id;
+  };
+  g.uds.request_id = uds_id("uds.request_id", g.uds.request_id);
+  g.uds.response_id = uds_id("uds.response_id", g.uds.response_id);
+  if (g.uds.request_id == g.uds.response_id) {
+    const bool response_given = r.find("uds.response_id");
+    r.fail(response_given ? "uds.response_id" : "uds.request_id",
+           response_given ? "the same ID as uds.request_id" : "the same ID as uds.response_id");
+  }
+  g.uds.session_timeout_s = r.number("uds.session_timeout_s", g.uds.session_timeout_s, 1, 60);
+  g.uds.secret_file = r.text("uds.secret_file", g.uds.secret_file);
 
   auto& k = g.control.control;
   if (r.find("control.mode")) {
@@ -191,7 +222,40 @@ GatewayConfig parse_gateway_config(std::string_view toml_text, const std::string
 }
 
 GatewayConfig load_gateway_config(const std::filesystem::path& file) {
-  return parse_gateway_config(read_file(file), file.string());
+  const auto text = read_file(file);
+  auto g = parse_gateway_config(text, file.string());
+  boost::crc_32_type crc;
+  crc.process_bytes(text.data(), text.size());
+  g.file_crc32 = crc.checksum();
+  return g;
+}
+
+Secret read_secret_file(const std::filesystem::path& file) {
+  struct stat st{};
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
+  if (fd < 0) return {{}, file.string() + ": " + std::strerror(errno)};
+  Secret s;
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) s.problem = file.string() + ": not a regular file";
+  else if (st.st_mode & 077) {
+    char mode[8];
+    std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(st.st_mode & 07777));
+    s.problem = file.string() + ": mode " + mode + ", others may read it (chmod 600)";
+  } else if (st.st_size > 4096) s.problem = file.string() + ": longer than 4096 bytes";
+  if (s.problem.empty()) {
+    std::array<std::uint8_t, 4096> buffer{};
+    const ssize_t n = ::read(fd, buffer.data(), buffer.size());
+    if (n < 0) s.problem = file.string() + ": " + std::strerror(errno);
+    else {
+      auto end = static_cast<std::size_t>(n);
+      while (end > 0 && std::isspace(buffer[end - 1])) --end;
+      s.bytes.assign(buffer.begin(), buffer.begin() + static_cast<std::ptrdiff_t>(end));
+      if (s.bytes.size() < proto::uds::kMinSecretBytes)
+        s.problem = file.string() + ": shorter than " + std::to_string(proto::uds::kMinSecretBytes) + " bytes";
+    }
+  }
+  ::close(fd);
+  if (!s.problem.empty()) s.bytes.clear();
+  return s;
 }
 
 }  // namespace brake::config

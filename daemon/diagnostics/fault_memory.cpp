@@ -56,6 +56,12 @@ void FaultMemory::clear() noexcept {
   image_.sequence = sequence + 1;
 }
 
+void FaultMemory::clear(std::size_t index) noexcept {
+  if (index >= image_.records.size()) return;
+  image_.records[index] = DtcRecord{};
+  ++image_.sequence;
+}
+
 ActiveDtcs active_dtcs(std::uint16_t fault_flags, const control::Inputs& inputs, const control::Status& status,
                        const control::TrainConfig& train) noexcept {
   static constexpr auto kFeedbackMissing = proto::dtc_spec("bogie_feedback_missing");

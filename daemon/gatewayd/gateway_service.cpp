@@ -8,6 +8,7 @@
 #include "brake/proto/busload.hpp"
 #include "brake/proto/catalogue.hpp"
 #include "brake/proto/dtc.hpp"
+#include "brake/proto/uds.hpp"
 #include "brake/runtime/alloc_counter.hpp"
 
 namespace brake::gatewayd {
@@ -52,6 +53,7 @@ GatewayService::GatewayService(boost::asio::io_context& io, const config::Gatewa
       channel_(io, config.interface, input_filters(), socketcan::error_all),
       timer_(io, std::chrono::nanoseconds(std::llround(config.control.control.period_s * 1e9))),
       period_s_(config.control.control.period_s) {
+  start_uds();
   if (state_directory.empty()) {
     log_.info("fault memory in RAM only: no state directory (--state-dir or systemd's STATE_DIRECTORY)");
     fault_memory_.begin_cycle({});
@@ -88,6 +90,34 @@ GatewayService::GatewayService(boost::asio::io_context& io, const config::Gatewa
   recorder_.emplace(config.interface, state_directory + "/recordings", rc);
   log_.info("event recorder: {} s before and {} s after each DTC onset or emergency, into {}", rc.before_s,
             rc.after_s, recorder_->directory());
+}
+
+void GatewayService::start_uds() {
+  const auto& u = config_.uds;
+  if (!u.enabled) return;
+  std::vector<std::uint8_t> secret;
+  if (u.secret_file.empty()) {
+    log_.warn("UDS without SecurityAccess: no uds.secret_file, so the fault memory cannot be cleared");
+  } else if (auto s = config::read_secret_file(u.secret_file); !s.problem.empty()) {
+    log_.error("UDS SecurityAccess refused: {}; the fault memory cannot be cleared", s.problem);
+  } else {
+    secret = std::move(s.bytes);
+  }
+  const auto& train = config_.control.train;
+  diagnostics::UdsIdentity id;
+  id.software_version = BRAKE_VERSION;
+  id.configuration_crc = config_.file_crc32;
+  id.cars = static_cast<std::uint8_t>(train.car_count);
+  id.bogies = static_cast<std::uint8_t>(train.bogie_count());
+  for (std::size_t c = 0; c < train.car_count; ++c) {
+    if (train.cars[c].motor) id.motor_cars_mask = static_cast<std::uint16_t>(id.motor_cars_mask | 1u << c);
+    id.tare_mass_kg += train.cars[c].tare_mass_kg;
+    id.aw3_mass_kg += train.cars[c].tare_mass_kg + train.cars[c].aw3_payload_kg;
+  }
+  id.control_mode = static_cast<std::uint8_t>(config_.control.control.mode);
+  id.period_s = period_s_;
+  uds_.emplace(diagnostics::UdsServiceConfig{config_.interface, u.request_id, u.response_id, u.session_timeout_s}, id,
+               std::move(secret));
 }
 
 long GatewayService::loop_allocations() const noexcept {
@@ -153,6 +183,9 @@ void GatewayService::send(std::span<const proto::Frame> frames, double now_s) {
 void GatewayService::on_period(const runtime::Tick& tick) {
   const double now = tick.woke_s();
   ++periods_;
+  const auto latency_ns = tick.latency_ns();
+  worst_latency_ns_ = std::max(worst_latency_ns_, latency_ns);
+  late_periods_ += static_cast<double>(latency_ns) * 1e-9 > 0.5 * period_s_;
   if (tick.expirations > 1) gateway_.health().overrun(tick.expirations - 1, now);
   if (!channel_.up() && channel_.try_reopen(now)) {
     gateway_.health().interface_up(true);
@@ -263,8 +296,8 @@ void GatewayService::record_faults(double now_s) {
   const auto snapshot =
       diagnostics::snapshot_of(inputs, out, static_cast<std::uint8_t>(gateway::wire_mode(out.status.mode)), train);
   const double wall = runtime::wall_s();
-  if (fault_memory_.update(active, snapshot, {now_s, wall}) && fault_writer_)
-    fault_writer_->publish(fault_memory_.image());
+  if (fault_memory_.update(active, snapshot, {now_s, wall})) publish_faults();
+  serve_diagnostics(snapshot);
   if (recorder_) {
     static constexpr auto kShortfall = bp::dtc_index(bp::dtc_spec("decel_shortfall"), 0);
     const auto onsets = active & ~previous_dtcs_;
@@ -277,7 +310,62 @@ void GatewayService::record_faults(double now_s) {
   previous_emergency_ = out.emergency;
 }
 
+void GatewayService::publish_faults() {
+  if (fault_writer_) fault_writer_->publish(fault_memory_.image());
+  if (uds_) uds_->publish(fault_memory_.image());
+}
+
+void GatewayService::serve_diagnostics(const diagnostics::Snapshot& snapshot) {
+  if (!uds_) return;
+  if (const auto clear = uds_->clear_pending()) {
+    if (clear->dtc) fault_memory_.clear(*clear->dtc);
+    else fault_memory_.clear();
+    publish_faults();
+    uds_->cleared();
+    unlogged_clear_ = clear;
+  }
+  const auto& c = gateway_.health().counters();
+  diagnostics::LiveValues live;
+  live.train = snapshot;
+  live.fault_flags = gateway_.fault_flags();
+  live.periods = periods_;
+  live.overruns = c.overruns;
+  live.late_periods = late_periods_;
+  live.worst_latency_s = worst_latency_s();
+  live.rejected_frames = gateway_.inputs().rejections().total();
+  live.bus_errors = c.bus_errors;
+  live.tx_dropped = c.tx_dropped;
+  uds_->publish(live);
+}
+
 void GatewayService::report_diagnostics() {
+  if (uds_) {
+    if (const int err = uds_->last_error(); err != logged_uds_error_ && (err || uds_->open())) {
+      const auto& u = uds_->config();
+      if (err) log_.error("UDS unavailable on {}: {} (is the can-isotp module available?); retried every second",
+                          u.interface, std::strerror(err));
+      else log_.info("UDS on {}: requests on 0x{:03X}, responses on 0x{:03X}", u.interface, u.request_id,
+                     u.response_id);
+      logged_uds_error_ = err;
+    }
+    if (const auto n = uds_->unlocks(); n != logged_unlocks_) {
+      log_.warn("UDS SecurityAccess: a tester sent the right key and may clear the fault memory");
+      logged_unlocks_ = n;
+    }
+    if (const auto n = uds_->lockouts(); n != logged_lockouts_) {
+      log_.warn("UDS SecurityAccess: {} wrong keys in a row; no seed for {:.0f} s", bp::uds::kMaxKeyAttempts,
+                bp::uds::kLockoutS);
+      logged_lockouts_ = n;
+    }
+    if (unlogged_clear_) {
+      if (unlogged_clear_->dtc)
+        log_.warn("fault memory: DTC {} ({}) cleared by a UDS tester",
+                  bp::dtc_text(bp::dtc_at(*unlogged_clear_->dtc).code),
+                  bp::kDtcSpecs[bp::dtc_at(*unlogged_clear_->dtc).spec].name);
+      else log_.warn("fault memory: every DTC cleared by a UDS tester");
+      unlogged_clear_.reset();
+    }
+  }
   if (recorder_) {
     if (const auto n = recorder_->written(); n != logged_recordings_) {
       log_.info("event recording {} written to {} (trigger {})", n, recorder_->directory(),

@@ -13,6 +13,7 @@
 #include "brake/diagnostics/fault_memory.hpp"
 #include "brake/diagnostics/bus_recorder.hpp"
 #include "brake/diagnostics/fault_writer.hpp"
+#include "brake/diagnostics/uds_service.hpp"
 #include "brake/gateway/gateway.hpp"
 #include "brake/runtime/can_channel.hpp"
 #include "brake/runtime/logging.hpp"
@@ -37,6 +38,9 @@ class GatewayService {
   long loop_allocations() const noexcept;
   const gateway::HealthCounters& counters() const noexcept { return gateway_.health().counters(); }
   std::uint64_t rejected_frames() const noexcept { return gateway_.inputs().rejections().total(); }
+  // The loop's wake-up latency: the worst since start, and the periods woken later than half a period.
+  double worst_latency_s() const noexcept { return static_cast<double>(worst_latency_ns_) * 1e-9; }
+  std::uint64_t late_periods() const noexcept { return late_periods_; }
 
  private:
   void on_receive(const socketcan::Received& received, socketcan::ReceiveResult result);
@@ -46,6 +50,9 @@ class GatewayService {
   void report(double now_s);
   void record_faults(double now_s);
   void report_diagnostics();
+  void start_uds();
+  void publish_faults();
+  void serve_diagnostics(const diagnostics::Snapshot& snapshot);
 
   const config::GatewayConfig& config_;
   spdlog::logger& log_;
@@ -55,6 +62,8 @@ class GatewayService {
   runtime::Notifier notifier_;
   double period_s_;
   std::uint64_t periods_ = 0;
+  std::int64_t worst_latency_ns_ = 0;
+  std::uint64_t late_periods_ = 0;
   bool ready_ = false;
   long allocations_at_ready_ = 0;
   // Fault reporting.
@@ -78,6 +87,11 @@ class GatewayService {
   bool previous_emergency_ = false;
   std::uint64_t logged_recordings_ = 0;
   int logged_recorder_error_ = 0;
+  // The UDS server, and what it did that the log has not said yet.
+  std::optional<diagnostics::UdsService> uds_;
+  int logged_uds_error_ = -1;
+  std::uint64_t logged_unlocks_ = 0, logged_lockouts_ = 0;
+  std::optional<diagnostics::ClearRequest> unlogged_clear_;
 };
 
 }  // namespace brake::gatewayd

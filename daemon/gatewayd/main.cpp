@@ -4,6 +4,7 @@
 #include <boost/asio/signal_set.hpp>
 #include <csignal>
 #include <cstdio>
+#include <cmath>
 #include <cstdlib>
 #include <system_error>
 
@@ -48,6 +49,12 @@ int main(int argc, char** argv) {
   if (!interface.empty()) config.interface = interface;
   if (!mode.empty()) config.control.control.mode = *brake::control::mode_from_name(mode);
   if (check_only) {
+    // A bad secret is a warning, not an error: the brake never waits for the diagnosis's secret.
+    if (config.uds.enabled && !config.uds.secret_file.empty()) {
+      if (const auto secret = brake::config::read_secret_file(config.uds.secret_file); !secret.problem.empty())
+        std::fprintf(stderr, "brake-gatewayd: warning: %s: uds.secret_file: %s; UDS SecurityAccess will be refused\n",
+                     config_file.c_str(), secret.problem.c_str());
+    }
     std::printf("%s: ok (%zu cars, interface %s, period %.0f ms)\n", config_file.c_str(),
                 config.control.train.car_count, config.interface.c_str(), config.control.control.period_s * 1e3);
     return 0;
@@ -72,9 +79,11 @@ int main(int argc, char** argv) {
     io.run();
     const auto& c = service.counters();
     log->info("stopped after {} periods; heap allocations in the running loop: {}; overruns {}, rejected frames {}, "
-              "bus errors {}, bus-off {}, dropped frames {}, socket reopenings {}",
+              "bus errors {}, bus-off {}, dropped frames {}, socket reopenings {}, worst wake-up latency {} us, "
+              "late periods {}",
               service.periods(), service.loop_allocations(), c.overruns, service.rejected_frames(), c.bus_errors,
-              c.bus_offs, c.tx_dropped, c.restarts);
+              c.bus_offs, c.tx_dropped, c.restarts, std::lround(service.worst_latency_s() * 1e6),
+              service.late_periods());
   } catch (const std::system_error& e) {
     log->error("{}", e.what());
     return 1;

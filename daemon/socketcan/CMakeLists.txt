@@ -1,3 +1,3 @@
-add_library(brake_socketcan can_socket.cpp)
+add_library(brake_socketcan can_socket.cpp isotp_socket.cpp)
 target_include_directories(brake_socketcan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(brake_socketcan PUBLIC brake_proto PRIVATE brake_warnings)

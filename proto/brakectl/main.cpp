@@ -17,10 +17,12 @@
 #include "brake/proto/e2e.hpp"
 #include "brake/proto/names.hpp"
 #include "brake/proto/dtc.hpp"
+#include "brake/proto/uds.hpp"
 #include "events.hpp"
 #include "input.hpp"
 #include "fault_report.hpp"
 #include "monitor.hpp"
+#include "uds_tester.hpp"
 
 namespace bp = brake::proto;
 
@@ -238,6 +240,35 @@ int main(int argc, char** argv) {
   std::string events_dir = "/var/lib/brake-gateway/recordings";
   events->add_option("dir", events_dir, "Where brake-gatewayd writes them")->capture_default_str();
 
+  auto* uds = app.add_subcommand("uds", "A UDS tester for brake-gatewayd over ISO-TP: session, read, dtc, clear, send");
+  uds->require_subcommand(1);
+  brakectl::UdsTarget target;
+  uds->add_option("--interface", target.interface, "CAN interface")->required();
+  uds->add_option("--request-id", target.request_id, "CAN ID the gateway listens on (uds.request_id)")
+      ->capture_default_str()->check(CLI::Range(0u, 0x7FFu));
+  uds->add_option("--response-id", target.response_id, "CAN ID the gateway answers on (uds.response_id)")
+      ->capture_default_str()->check(CLI::Range(0u, 0x7FFu));
+  uds->add_option("--timeout-ms", target.timeout_ms, "How long to wait for each answer")
+      ->capture_default_str()->check(CLI::Range(10, 60000));
+  auto* uds_session = uds->add_subcommand("session", "DiagnosticSessionControl: default or extended");
+  std::string session = "default";
+  uds_session->add_option("session", session)->check(CLI::IsMember({"default", "extended"}))->capture_default_str();
+  auto* uds_read = uds->add_subcommand("read", "ReadDataByIdentifier: every DID, or those named\n" + bp::uds::did_table());
+  std::vector<std::string> dids;
+  uds_read->add_option("did", dids, "DID names or hex numbers");
+  auto* uds_dtc = uds->add_subcommand("dtc", "ReadDTCInformation: the DTCs matching a status mask, with snapshots");
+  unsigned mask = 0x2D;
+  uds_dtc->add_option("--mask", mask, "Status mask (0x2D: failed, pending, confirmed or failed since clear)")
+      ->check(CLI::Range(1u, 0xFFu));
+  uds_dtc->add_flag("--json", json, "One JSON object per DTC");
+  auto* uds_clear = uds->add_subcommand("clear", "Unlock with the secret, then ClearDiagnosticInformation");
+  std::string secret_file, clear_code;
+  uds_clear->add_option("--secret-file", secret_file, "The gateway's uds.secret_file (mode 0600)")->required();
+  uds_clear->add_option("dtc", clear_code, "One DTC (U1100-87), or all (the default)");
+  auto* uds_send = uds->add_subcommand("send", "One raw request in hex bytes; prints the raw response");
+  std::vector<std::string> raw;
+  uds_send->add_option("bytes", raw, "e.g. 22 F1 95")->required();
+
   auto* bus = app.add_subcommand("busload", "Worst-case bus load of the periodic frame set");
   std::size_t cars = 2, motor_cars = 0;
   double period_ms = 10, bitrate = 500000;
@@ -260,6 +291,11 @@ int main(int argc, char** argv) {
   if (*dtc) return brakectl::print_fault_memory(fault_file, json);
   if (*events) return brakectl::list_events(events_dir);
   if (*mon) return brakectl::monitor(monitor_interface, file, every_s);
+  if (*uds_session) return brakectl::uds_session(target, session);
+  if (*uds_read) return brakectl::uds_read(target, dids);
+  if (*uds_dtc) return brakectl::uds_dtc(target, static_cast<std::uint8_t>(mask), json);
+  if (*uds_clear) return brakectl::uds_clear(target, secret_file, clear_code);
+  if (*uds_send) return brakectl::uds_send(target, raw);
   if (motor_cars == 0 || motor_cars > cars) motor_cars = cars;
   return busload(cars, motor_cars, period_ms, bitrate);
 }

@@ -12,7 +12,7 @@ build_dir=${BUILD_DIR:-$project/build}
 brake_packages=(
   build-essential cmake pkg-config git file help2man
   libboost-dev libspdlog-dev libfmt-dev libgtest-dev libgmock-dev
-  libsystemd-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libeigen3-dev
+  libsystemd-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libeigen3-dev libssl-dev
   qemu-system-x86 busybox-static can-utils cpio iproute2 systemd util-linux
 )
 # The sanitizer and fuzzing build (scripts/test, scripts/fuzz).
@@ -55,7 +55,7 @@ build_sanitize() {
   CC=clang CXX=clang++ cmake -S "$project" -B "$sanitize_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBRAKE_FUZZ=ON \
     -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" >/dev/null
   cmake --build "$sanitize_dir" -j "$(nproc)" --target unit_tests scenario_tests \
-    brakectl frame_fuzz candump_fuzz config_fuzz scenario_fuzz
+    brakectl frame_fuzz candump_fuzz config_fuzz scenario_fuzz uds_fuzz
 }
 
 # clang with ThreadSanitizer for the one multi-threaded code, brake-sim

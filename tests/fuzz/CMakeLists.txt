@@ -2,7 +2,7 @@
 # libFuzzer binaries; otherwise each is linked with replay_main.cpp into a
 # test (label unit) that replays its seed corpus and its regressions: every
 # crash found is kept in tests/fuzz/regressions/<target>/ and replayed forever.
-foreach(target frame candump config scenario)
+foreach(target frame candump config scenario uds)
   if(BRAKE_FUZZ)
     add_executable(${target}_fuzz ${target}_fuzz.cpp)
     target_link_options(${target}_fuzz PRIVATE -fsanitize=fuzzer)
@@ -19,3 +19,4 @@ target_link_libraries(frame_fuzz PRIVATE brake_gateway)
 target_link_libraries(candump_fuzz PRIVATE brake_proto)
 target_link_libraries(config_fuzz PRIVATE brake_config)
 target_link_libraries(scenario_fuzz PRIVATE brake_plant)
+target_link_libraries(uds_fuzz PRIVATE brake_diagnostics)

@@ -2,6 +2,9 @@
 // built-in paper train; every error names the file, line and key.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include "brake/config/gateway_config.hpp"
 
 namespace bcf = brake::config;
@@ -152,4 +155,45 @@ TEST(GatewayConfig, ACarWithoutMassesGetsTheDefaultsOfItsKind) {
 
 TEST(GatewayConfig, MissingFileIsAnError) {
   EXPECT_THROW(bcf::load_gateway_config("/nonexistent/brake-gateway.toml"), bcf::ConfigError);
+}
+
+TEST(GatewayConfig, UdsIdsAreElevenBitDistinctAndNotTheBrakeProtocols) {
+  const auto g = bcf::parse_gateway_config("[uds]\nrequest_id = 0x6F1\nresponse_id = 0x6F9\nsession_timeout_s = 10\n",
+                                           "gw.toml");
+  EXPECT_EQ(g.uds.request_id, 0x6F1u);
+  EXPECT_EQ(g.uds.response_id, 0x6F9u);
+  EXPECT_DOUBLE_EQ(g.uds.session_timeout_s, 10);
+  EXPECT_EQ(error_of("[uds]\nrequest_id = 0x800\n"), "gw.toml:2: uds.request_id: must be between 0 and 2047");
+  EXPECT_EQ(error_of("[uds]\nrequest_id = 0x401\n"), "gw.toml:2: uds.request_id: an ID the brake protocol uses (CarTarget)");
+  EXPECT_EQ(error_of("[uds]\nrequest_id = 0x7E8\n"), "gw.toml:2: uds.request_id: the same ID as uds.response_id")
+      << "the default response ID";
+  EXPECT_NE(error_of("[uds]\nsession_timeout_s = 0.5\n").find("uds.session_timeout_s"), std::string::npos);
+}
+
+TEST(GatewayConfig, TheFileCrcIsZlibsCrc32OfItsBytes) {
+  const auto file = std::filesystem::temp_directory_path() / "brake-crc-test.toml";
+  std::ofstream(file) << "hello";  // not a valid configuration: parsed as TOML, "hello" is a key without value
+  EXPECT_THROW(bcf::load_gateway_config(file), bcf::ConfigError);
+  std::ofstream(file) << "[can]\ninterface = \"vcan0\"\n";
+  // python3 -c 'import zlib; print(hex(zlib.crc32(b"[can]\ninterface = \"vcan0\"\n")))'
+  EXPECT_EQ(bcf::load_gateway_config(file).file_crc32, 0xc3541468u);
+  std::filesystem::remove(file);
+}
+
+TEST(GatewayConfig, TheSecretFileMustBeOwnersOnlyAndLongEnough) {
+  const auto file = std::filesystem::temp_directory_path() / "brake-secret-test";
+  std::ofstream(file) << "0123456789abcdef0123\n";
+  std::filesystem::permissions(file, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+  const auto ok = bcf::read_secret_file(file);
+  EXPECT_EQ(ok.problem, "");
+  EXPECT_EQ(std::string(ok.bytes.begin(), ok.bytes.end()), "0123456789abcdef0123") << "trailing white space dropped";
+  std::filesystem::permissions(file, std::filesystem::perms::group_read, std::filesystem::perm_options::add);
+  const auto shared = bcf::read_secret_file(file);
+  EXPECT_EQ(shared.problem, file.string() + ": mode 0640, others may read it (chmod 600)");
+  EXPECT_TRUE(shared.bytes.empty());
+  std::filesystem::permissions(file, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+  std::ofstream(file) << "short\n";
+  EXPECT_EQ(bcf::read_secret_file(file).problem, file.string() + ": shorter than 16 bytes");
+  std::filesystem::remove(file);
+  EXPECT_EQ(bcf::read_secret_file(file).problem, file.string() + ": No such file or directory");
 }

@@ -74,8 +74,10 @@ class FaultMemory {
   // One period. True when a record changed in a way worth keeping: an onset,
   // a confirmation, a fault gone.
   bool update(const ActiveDtcs& active, const Snapshot& snapshot, const Occurrence& now) noexcept;
-  // ClearDiagnosticInformation: every record back to never failed.
+  // ClearDiagnosticInformation: every record, or one, back to never failed.
+  // A fault still active has its onset again in the next update.
   void clear() noexcept;
+  void clear(std::size_t index) noexcept;
   const FaultImage& image() const noexcept { return image_; }
 
  private:

@@ -1,14 +1,13 @@
 #pragma once
 // Writes the fault memory off the real-time path: the loop publishes the
-// latest image into a triple buffer (a copy and one atomic exchange: no lock,
-// no allocation, no system call), and a thread of normal priority saves it at
+// latest image into a triple buffer, and a thread of normal priority saves it at
 // most once per `min_interval`, always the newest, and once more when it stops.
-#include <array>
 #include <atomic>
 #include <chrono>
 #include <thread>
 
 #include "brake/diagnostics/fault_store.hpp"
+#include "brake/runtime/triple_buffer.hpp"
 
 namespace brake::diagnostics {
 
@@ -20,21 +19,17 @@ class FaultWriter {
   FaultWriter& operator=(const FaultWriter&) = delete;
 
   // From the loop.
-  void publish(const FaultImage& image) noexcept;
+  void publish(const FaultImage& image) noexcept { latest_.publish(image); }
   // The errno of the last save (0: it succeeded), and how many saves succeeded.
   int last_error() const noexcept { return last_error_.load(std::memory_order_relaxed); }
   std::uint64_t saves() const noexcept { return saves_.load(std::memory_order_relaxed); }
 
  private:
-  static constexpr unsigned kFresh = 4;
   void run();
-  bool take() noexcept;  // the newest published image into front_; false when none is new
 
   FaultStore& store_;
   std::chrono::milliseconds min_interval_;
-  std::array<FaultImage, 3> buffers_{};
-  unsigned back_ = 0, front_ = 1;
-  std::atomic<unsigned> middle_{2};  // index, | kFresh when it holds an image not yet taken
+  runtime::TripleBuffer<FaultImage> latest_;
   std::atomic<bool> stop_{false};
   std::atomic<int> last_error_{0};
   std::atomic<std::uint64_t> saves_{0};
