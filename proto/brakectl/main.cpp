@@ -226,6 +226,7 @@ int main(int argc, char** argv) {
 
   app.add_subcommand("dbc", "Print the DBC generated from the catalogue");
   app.add_subcommand("dtc-table", "Print every diagnostic trouble code: code, name, sender, meaning, action");
+  app.add_subcommand("did-table", "Print every UDS data identifier: number, name, length, meaning");
   auto* dtc = app.add_subcommand("dtc", "Print the DTCs stored in a fault memory file, with status and snapshot");
   std::string fault_file = "/var/lib/brake-gateway/fault-memory.bin";
   dtc->add_option("file", fault_file, "The gateway's fault memory")->capture_default_str();
@@ -286,6 +287,10 @@ int main(int argc, char** argv) {
   }
   if (app.got_subcommand("dtc-table")) {
     std::cout << bp::dtc_table();
+    return 0;
+  }
+  if (app.got_subcommand("did-table")) {
+    std::cout << bp::uds::did_table();
     return 0;
   }
   if (*dtc) return brakectl::print_fault_memory(fault_file, json);

@@ -2,7 +2,7 @@
 # The service as an operator meets it, under systemd as PID 1 in the test VM
 # (run by service_test.sh through tests/vm/run-in-vm --systemd): install the
 # package, start, status, journal, the sandbox observed from outside the
-# process, the watchdog and Restart= with brake-plant closing the loop, stop,
+# process, UDS from a tester, the watchdog and Restart= with brake-plant closing the loop, stop,
 # the fault memory across restarts and on a full disk, the event recordings
 # read by other tools, a bad configuration, upgrade, remove and purge.
 #   service_checks.sh RESULTS_DIR
@@ -66,6 +66,18 @@ echo "in the process: socket(AF_INET) errno and socket(AF_CAN): $calls"
 read -r inet inet_errno can_fd <<<"$calls"
 check "socket(AF_INET) fails with EAFNOSUPPORT in the daemon" test "${inet:-x}/${inet_errno:-x}" = -1/97
 check "socket(AF_CAN) succeeds in the daemon (the probe works)" test "${can_fd:--1}" -ge 0
+
+echo "== UDS over ISO-TP from inside the sandbox =="
+secret=/etc/brake-gateway/uds-secret
+check "the postinst made the UDS secret, the daemon's own, mode 0600" \
+  test "$(stat -c '%U %a %s' "$secret")" = "brake-gateway 600 65"
+check "the UDS server is up (a CAN_ISOTP socket in the sandbox)" \
+  logged info "^UDS on $iface: requests on 0x7E0, responses on 0x7E8"
+check "ReadDataByIdentifier answers with the version" \
+  bash -c "brakectl uds --interface $iface read software_version | grep -q -E '^0xF195 software_version: [0-9]+\.[0-9]+'"
+check "brakectl uds clear unlocks with the package's secret (read under PrivateUsers)" \
+  brakectl uds --interface "$iface" clear --secret-file "$secret"
+check "the clear is in the journal" logged warning '^fault memory: every DTC cleared by a UDS tester'
 
 echo "== watchdog and Restart= with the train on the bus =="
 strict_watchdog
@@ -200,6 +212,7 @@ check "no unit running after dpkg -r" none_running
 check "the configuration stays after dpkg -r" test -f "$config"
 check "dpkg -P purges it" dpkg_ -P brake-gateway
 check "no configuration after dpkg -P" test ! -e "$config"
+check "no UDS secret after dpkg -P" test ! -e /etc/brake-gateway/uds-secret
 no_links() { ! ls /etc/systemd/system/*/"$unit" 2>/dev/null | grep -q . && ! test -L "/etc/systemd/system/$unit"; }
 check "no enablement or mask link after dpkg -P" no_links
 finish
