@@ -83,7 +83,7 @@ const std::vector<std::string>& known_keys() {
         "can.interface",
         "realtime.priority", "realtime.cpu", "realtime.lock_memory",
         "recorder.enabled", "recorder.before_s", "recorder.after_s", "recorder.max_files", "recorder.max_total_mib",
-        "uds.enabled", "uds.request_id", "uds.response_id", "uds.session_timeout_s", "uds.secret_file",
+        "uds.enabled", "uds.request_id", "uds.response_id", "uds.session_timeout_s", "uds.padding", "uds.secret_file",
         "timeouts.command_ms", "timeouts.feedback_ms", "timeouts.ed_ms",
         "control.mode", "control.period_ms", "control.slide_rule",
         "train.cars[].motor", "train.cars[].tare_mass_kg", "train.cars[].aw3_payload_kg",
@@ -152,6 +152,7 @@ GatewayConfig parse_gateway_config(std::string_view toml_text, const std::string
            response_given ? "the same ID as uds.request_id" : "the same ID as uds.response_id");
   }
   g.uds.session_timeout_s = r.number("uds.session_timeout_s", g.uds.session_timeout_s, 1, 60);
+  g.uds.padding = static_cast<int>(r.integer("uds.padding", g.uds.padding, -1, 0xFF));
   g.uds.secret_file = r.text("uds.secret_file", g.uds.secret_file);
 
   auto& k = g.control.control;

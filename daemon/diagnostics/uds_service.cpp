@@ -84,7 +84,7 @@ void UdsService::run() {
   while (!stop_.load()) {
     std::optional<socketcan::IsoTpSocket> socket;
     try {
-      socket.emplace(config_.interface, config_.request_id, config_.response_id);
+      socket.emplace(config_.interface, config_.request_id, config_.response_id, config_.tx_padding);
       last_error_.store(0, std::memory_order_relaxed);
       open_.store(true, std::memory_order_relaxed);
     } catch (const std::system_error& e) {

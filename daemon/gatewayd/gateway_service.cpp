@@ -99,7 +99,7 @@ void GatewayService::start_uds() {
   if (u.secret_file.empty()) {
     log_.warn("UDS without SecurityAccess: no uds.secret_file, so the fault memory cannot be cleared");
   } else if (auto s = config::read_secret_file(u.secret_file); !s.problem.empty()) {
-    log_.error("UDS SecurityAccess refused: {}; the fault memory cannot be cleared", s.problem);
+    log_.error("UDS SecurityAccess unavailable: {}; the fault memory cannot be cleared", s.problem);
   } else {
     secret = std::move(s.bytes);
   }
@@ -116,8 +116,9 @@ void GatewayService::start_uds() {
   }
   id.control_mode = static_cast<std::uint8_t>(config_.control.control.mode);
   id.period_s = period_s_;
-  uds_.emplace(diagnostics::UdsServiceConfig{config_.interface, u.request_id, u.response_id, u.session_timeout_s}, id,
-               std::move(secret));
+  const auto padding = u.padding < 0 ? std::nullopt : std::optional<std::uint8_t>(static_cast<std::uint8_t>(u.padding));
+  uds_.emplace(diagnostics::UdsServiceConfig{config_.interface, u.request_id, u.response_id, u.session_timeout_s, padding},
+               id, std::move(secret));
 }
 
 long GatewayService::loop_allocations() const noexcept {

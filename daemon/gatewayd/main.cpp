@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
     // A bad secret is a warning, not an error: the brake never waits for the diagnosis's secret.
     if (config.uds.enabled && !config.uds.secret_file.empty()) {
       if (const auto secret = brake::config::read_secret_file(config.uds.secret_file); !secret.problem.empty())
-        std::fprintf(stderr, "brake-gatewayd: warning: %s: uds.secret_file: %s; UDS SecurityAccess will be refused\n",
+        std::fprintf(stderr, "brake-gatewayd: warning: %s: uds.secret_file: %s; UDS SecurityAccess will be unavailable\n",
                      config_file.c_str(), secret.problem.c_str());
     }
     std::printf("%s: ok (%zu cars, interface %s, period %.0f ms)\n", config_file.c_str(),

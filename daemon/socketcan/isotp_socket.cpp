@@ -21,11 +21,23 @@ namespace {
 
 }  // namespace
 
-IsoTpSocket::IsoTpSocket(std::string_view interface, std::uint32_t rx_id, std::uint32_t tx_id) : interface_(interface) {
+IsoTpSocket::IsoTpSocket(std::string_view interface, std::uint32_t rx_id, std::uint32_t tx_id,
+                         std::optional<std::uint8_t> tx_padding)
+    : interface_(interface) {
   if (interface_.empty() || interface_.size() >= IFNAMSIZ) fail(interface_, "invalid interface name", EINVAL);
   if (rx_id > CAN_SFF_MASK || tx_id > CAN_SFF_MASK) fail(interface_, "ISO-TP IDs must be 11-bit", EINVAL);
   fd_ = ::socket(PF_CAN, SOCK_DGRAM | SOCK_CLOEXEC, CAN_ISOTP);
   if (fd_ < 0) fail(interface_, "cannot open a CAN_ISOTP socket (is the can-isotp module available?)", errno);
+  if (tx_padding) {
+    can_isotp_options options{};  // frame_txtime 0: the kernel's default
+    options.flags = CAN_ISOTP_TX_PADDING;
+    options.txpad_content = *tx_padding;
+    if (setsockopt(fd_, SOL_CAN_ISOTP, CAN_ISOTP_OPTS, &options, sizeof options) < 0) {
+      const int err = errno;
+      ::close(fd_);
+      fail(interface_, "CAN_ISOTP_OPTS", err);
+    }
+  }
   const unsigned index = if_nametoindex(interface_.c_str());
   sockaddr_can addr{};
   addr.can_family = AF_CAN;

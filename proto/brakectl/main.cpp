@@ -251,6 +251,8 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(CLI::Range(0u, 0x7FFu));
   uds->add_option("--timeout-ms", target.timeout_ms, "How long to wait for each answer")
       ->capture_default_str()->check(CLI::Range(10, 60000));
+  uds->add_option("--padding", target.padding, "Pad request frames to 8 bytes with this byte; -1: no padding")
+      ->capture_default_str()->check(CLI::Range(-1, 0xFF));
   auto* uds_session = uds->add_subcommand("session", "DiagnosticSessionControl: default or extended");
   std::string session = "default";
   uds_session->add_option("session", session)->check(CLI::IsMember({"default", "extended"}))->capture_default_str();

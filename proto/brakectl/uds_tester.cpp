@@ -37,7 +37,10 @@ std::uint32_t be(const Bytes& b, std::size_t at, std::size_t n) {
 
 class Tester {
  public:
-  explicit Tester(const UdsTarget& t) : socket_(t.interface, t.response_id, t.request_id), timeout_ms_(t.timeout_ms) {}
+  explicit Tester(const UdsTarget& t)
+      : socket_(t.interface, t.response_id, t.request_id,
+                t.padding < 0 ? std::nullopt : std::optional<std::uint8_t>(static_cast<std::uint8_t>(t.padding))),
+        timeout_ms_(t.timeout_ms) {}
 
   // Whatever answers `request`, negative responses included (response
   // pending is waited out); nullopt after saying on stderr why there is none.

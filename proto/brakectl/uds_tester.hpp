@@ -10,6 +10,7 @@ struct UdsTarget {
   std::string interface;
   std::uint32_t request_id = 0x7E0, response_id = 0x7E8;
   int timeout_ms = 1000;  // P2 is 50 ms; an answer later than this is none
+  int padding = 0xCC;     // requests padded to 8 bytes with this byte; -1: not padded
 };
 
 // Each returns 0, or 1 with the reason on stderr (no answer, a negative

@@ -124,6 +124,21 @@ TEST_F(FaultStoreTest, KilledWithSigkillDuringSavesTheFileIsTheLastOrTheOneBeing
   EXPECT_GE(acknowledged, 25u) << "every run saved at least once";
 }
 
+TEST_F(FaultStoreTest, AFailedSaveIsRetriedWithoutAnotherChange) {
+  const auto missing = dir_ + "/not-yet";
+  bd::FaultStore store(missing);
+  bd::FaultWriter writer(store, std::chrono::milliseconds(50));
+  writer.publish(image(7));  // the only change there will be
+  for (int i = 0; i < 100 && writer.last_error() == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_EQ(writer.last_error(), ENOENT) << "no directory: the save fails";
+  EXPECT_EQ(writer.saves(), 0u);
+  fs::create_directory(missing);  // space again
+  for (int i = 0; i < 250 && writer.saves() == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_EQ(writer.saves(), 1u);
+  EXPECT_EQ(writer.last_error(), 0);
+  EXPECT_EQ(bd::FaultStore(missing).load().image, image(7));
+}
+
 TEST_F(FaultStoreTest, TheWriterSavesTheNewestImageAndOnceMoreWhenItStops) {
   bd::FaultStore store(dir_);
   {

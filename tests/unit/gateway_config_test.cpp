@@ -163,6 +163,9 @@ TEST(GatewayConfig, UdsIdsAreElevenBitDistinctAndNotTheBrakeProtocols) {
   EXPECT_EQ(g.uds.request_id, 0x6F1u);
   EXPECT_EQ(g.uds.response_id, 0x6F9u);
   EXPECT_DOUBLE_EQ(g.uds.session_timeout_s, 10);
+  EXPECT_EQ(g.uds.padding, 0xCC) << "ISO 15765-2's padding byte by default";
+  EXPECT_EQ(bcf::parse_gateway_config("[uds]\npadding = -1\n", "gw.toml").uds.padding, -1);
+  EXPECT_EQ(error_of("[uds]\npadding = 256\n"), "gw.toml:2: uds.padding: must be between -1 and 255");
   EXPECT_EQ(error_of("[uds]\nrequest_id = 0x800\n"), "gw.toml:2: uds.request_id: must be between 0 and 2047");
   EXPECT_EQ(error_of("[uds]\nrequest_id = 0x401\n"), "gw.toml:2: uds.request_id: an ID the brake protocol uses (CarTarget)");
   EXPECT_EQ(error_of("[uds]\nrequest_id = 0x7E8\n"), "gw.toml:2: uds.request_id: the same ID as uds.response_id")

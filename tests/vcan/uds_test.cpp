@@ -105,7 +105,14 @@ TEST_F(Uds, RawRequestsFromCanUtilsGetByteExactResponses) {
   EXPECT_EQ(isotp("22 12 34"), "7F 22 31");
   EXPECT_EQ(isotp("19"), "7F 19 13");
   EXPECT_EQ(isotp("19 05 00"), "7F 19 12");
+  // On the bus: a single frame padded to 8 bytes with 0xCC (uds.padding).
+  Process dump({"candump", "-L", std::string(kIface) + ",7E8:7FF"}, tmp("candump-uds-padding"));
+  std::this_thread::sleep_for(200ms);
   EXPECT_EQ(isotp("3E 00"), "7E 00");
+  std::this_thread::sleep_for(200ms);
+  dump.signal(SIGTERM);
+  dump.wait(5s);
+  EXPECT_NE(dump.out().find(" vcan0 7E8#027E00CCCCCCCCCC"), std::string::npos) << dump.out();
   EXPECT_EQ(isotp("10 03"), "50 03 00 32 01 F4");
   EXPECT_EQ(isotp("22 F1 86"), "62 F1 86 03");
   EXPECT_EQ(isotp("14 FF FF FF"), "7F 14 33") << "locked";

@@ -35,6 +35,7 @@ struct Uds {
   std::uint32_t request_id = 0x7E0;   // 11-bit CAN IDs: the tester sends on this one
   std::uint32_t response_id = 0x7E8;  // and the gateway answers on this one
   double session_timeout_s = 5;       // S3: the extended session ends without requests
+  int padding = 0xCC;                 // every frame sent padded to 8 bytes with this byte; -1: not padded
   std::string secret_file;            // SecurityAccess secret (mode 0600); empty: no SecurityAccess, no clearing
 };
 

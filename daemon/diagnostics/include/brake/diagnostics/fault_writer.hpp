@@ -2,6 +2,7 @@
 // Writes the fault memory off the real-time path: the loop publishes the
 // latest image into a triple buffer, and a thread of normal priority saves it at
 // most once per `min_interval`, always the newest, and once more when it stops.
+// A save that failed is tried again every interval until one succeeds.
 #include <atomic>
 #include <chrono>
 #include <thread>

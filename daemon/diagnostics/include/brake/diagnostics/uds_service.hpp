@@ -23,6 +23,7 @@ struct UdsServiceConfig {
   std::string interface;
   std::uint32_t request_id = 0x7E0, response_id = 0x7E8;
   double session_timeout_s = 5.0;
+  std::optional<std::uint8_t> tx_padding = 0xCC;
 };
 
 class UdsService {

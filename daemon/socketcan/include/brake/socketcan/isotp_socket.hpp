@@ -5,6 +5,7 @@
 // brake-gatewayd and the tester of brakectl both use it.
 #include <chrono>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -15,9 +16,13 @@ class IsoTpSocket {
  public:
   static constexpr std::size_t kMaxMessage = 4095;
 
-  // Receives on rx_id, sends on tx_id. Throws std::system_error naming the
-  // interface, and the module when the kernel has no CAN_ISOTP.
-  IsoTpSocket(std::string_view interface, std::uint32_t rx_id, std::uint32_t tx_id);
+  // Receives on rx_id, sends on tx_id; with `tx_padding`, every frame it
+  // sends is 8 bytes long, filled with that byte (ISO 15765-2 recommends
+  // 0xCC; many testers and bogie-side stacks expect padded frames). Throws
+  // std::system_error naming the interface, and the module when the kernel
+  // has no CAN_ISOTP.
+  IsoTpSocket(std::string_view interface, std::uint32_t rx_id, std::uint32_t tx_id,
+              std::optional<std::uint8_t> tx_padding = std::nullopt);
   ~IsoTpSocket();
   IsoTpSocket(const IsoTpSocket&) = delete;
   IsoTpSocket& operator=(const IsoTpSocket&) = delete;
