@@ -67,6 +67,22 @@ std::array<double, 1 + 2 * uds::kDidBogies> bogie_pressure_values(const Snapshot
   return v;
 }
 
+Snapshot snapshot_of_dids(std::span<const double> train_state, std::span<const double> bogie_pressures) noexcept {
+  Snapshot s;
+  if (train_state.size() < 5 || bogie_pressures.size() < 1 + 2 * uds::kDidBogies) return s;
+  s.speed_mps = train_state[0];
+  s.mode = static_cast<std::uint8_t>(train_state[1]);
+  s.target_decel_mps2 = train_state[2];
+  s.measured_decel_mps2 = train_state[3];
+  s.beta_hat = train_state[4];
+  s.bogie_count = static_cast<std::uint8_t>(std::min<double>(bogie_pressures[0], uds::kDidBogies));
+  for (std::size_t b = 0; b < uds::kDidBogies && b < s.target_pressure_pa.size(); ++b) {
+    s.target_pressure_pa[b] = bogie_pressures[1 + b];
+    s.measured_pressure_pa[b] = bogie_pressures[1 + uds::kDidBogies + b];
+  }
+  return s;
+}
+
 UdsServer::UdsServer(const UdsIdentity& identity, std::vector<std::uint8_t> secret, double session_timeout_s)
     : identity_(identity), secret_(std::move(secret)), session_timeout_s_(session_timeout_s) {}
 
@@ -285,11 +301,13 @@ std::uint8_t UdsServer::security_access(const UdsRequest& request, Writer& w) no
   for (std::size_t i = 0; i < uds::kKeyBytes; ++i) difference |= static_cast<std::uint8_t>((*expected)[i] ^ rq[2 + i]);
   if (difference == 0) {
     unlocked_ = true;
+    ++unlocks_;
     failed_keys_ = 0;
     return 0;
   }
   if (++failed_keys_ >= uds::kMaxKeyAttempts) {
     failed_keys_ = 0;
+    ++lockouts_;
     locked_out_until_s_ = request.now_s + uds::kLockoutS;
     return uds::nrc::exceeded_attempts;
   }

@@ -65,11 +65,10 @@ bool UdsService::wait_cleared(std::uint32_t ticket) const {
 std::size_t UdsService::serve(std::span<const std::uint8_t> request) {
   live_.take();
   faults_.take();
-  const bool was_unlocked = server_.unlocked();
   auto answer = server_.handle({request, runtime::monotonic_s(), entropy()}, live_.latest(), faults_.latest(), response_);
-  if (!was_unlocked && server_.unlocked()) unlocks_.fetch_add(1, std::memory_order_relaxed);
-  if (answer.length == 3 && response_[0] == uds::sid::negative && response_[2] == uds::nrc::exceeded_attempts)
-    lockouts_.fetch_add(1, std::memory_order_relaxed);
+  // The server is this thread's; the loop reads its counters through these.
+  unlocks_.store(server_.unlocks(), std::memory_order_relaxed);
+  lockouts_.store(server_.lockouts(), std::memory_order_relaxed);
   if (answer.clear) {
     clear_dtc_.store(answer.clear->dtc ? static_cast<long>(*answer.clear->dtc) : -1, std::memory_order_relaxed);
     const auto ticket = clear_ticket_.fetch_add(1, std::memory_order_release) + 1;

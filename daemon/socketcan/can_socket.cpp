@@ -13,12 +13,10 @@
 #include <string>
 #include <system_error>
 
+#include "socket_error.hpp"
+
 namespace brake::socketcan {
 namespace {
-
-[[noreturn]] void fail(const std::string& interface, const std::string& what, int err) {
-  throw std::system_error(err, std::generic_category(), "CAN interface '" + interface + "': " + what);
-}
 
 bool is_down(int err) { return err == ENETDOWN || err == ENXIO || err == ENODEV; }
 

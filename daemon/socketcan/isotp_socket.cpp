@@ -12,14 +12,9 @@
 #include <cerrno>
 #include <system_error>
 
+#include "socket_error.hpp"
+
 namespace brake::socketcan {
-namespace {
-
-[[noreturn]] void fail(const std::string& interface, const std::string& what, int err) {
-  throw std::system_error(err, std::generic_category(), "CAN interface '" + interface + "': " + what);
-}
-
-}  // namespace
 
 IsoTpSocket::IsoTpSocket(std::string_view interface, std::uint32_t rx_id, std::uint32_t tx_id,
                          std::optional<std::uint8_t> tx_padding)

@@ -6,6 +6,7 @@
 #include <system_error>
 
 #include "brake/config/gateway_config.hpp"
+#include "brake/diagnostics/uds_server.hpp"
 #include "brake/proto/dtc.hpp"
 #include "brake/proto/uds.hpp"
 #include "brake/socketcan/isotp_socket.hpp"
@@ -102,14 +103,20 @@ std::optional<Tester> open(const UdsTarget& t) {
   }
 }
 
-std::optional<std::uint16_t> did_of(const std::string& text) {
-  if (const auto* d = uds::find_did(text)) return d->id;
+// A hex number of at most `max` ("0x0200", "F1", "7e"); nullopt for anything else.
+std::optional<unsigned long> hex_number(const std::string& text, unsigned long max) {
   try {
     std::size_t used = 0;
     const auto v = std::stoul(text, &used, 16);
-    if (used == text.size() && v <= 0xFFFF) return static_cast<std::uint16_t>(v);
+    if (used == text.size() && v <= max) return v;
   } catch (const std::exception&) {
   }
+  return std::nullopt;
+}
+
+std::optional<std::uint16_t> did_of(const std::string& text) {
+  if (const auto* d = uds::find_did(text)) return d->id;
+  if (const auto v = hex_number(text, 0xFFFF)) return static_cast<std::uint16_t>(*v);
   return std::nullopt;
 }
 
@@ -191,17 +198,7 @@ int uds_dtc(const UdsTarget& target, std::uint8_t mask, bool json) {
     if (snap->size() >= p_at + uds::did_length(*pressures)) {
       const auto sv = *uds::decode_did(*state, {snap->data() + s_at, uds::did_length(*state)});
       const auto pv = *uds::decode_did(*pressures, {snap->data() + p_at, uds::did_length(*pressures)});
-      auto& s = r.snapshot;
-      s.speed_mps = sv[0];
-      s.mode = static_cast<std::uint8_t>(sv[1]);
-      s.target_decel_mps2 = sv[2];
-      s.measured_decel_mps2 = sv[3];
-      s.beta_hat = sv[4];
-      s.bogie_count = static_cast<std::uint8_t>(pv[0]);
-      for (std::size_t b = 0; b < bp::kMaxBogies && b < uds::kDidBogies; ++b) {
-        s.target_pressure_pa[b] = pv[1 + b];
-        s.measured_pressure_pa[b] = pv[1 + uds::kDidBogies + b];
-      }
+      r.snapshot = bd::snapshot_of_dids(sv, pv);
     }
     print_record(*index, r, json, false);
     ++shown;
@@ -249,18 +246,12 @@ int uds_clear(const UdsTarget& target, const std::string& secret_file, const std
 int uds_send(const UdsTarget& target, const std::vector<std::string>& text) {
   Bytes request;
   for (const auto& b : text) {
-    std::size_t used = 0;
-    unsigned long v = 0;
-    try {
-      v = std::stoul(b, &used, 16);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != b.size() || v > 0xFF) {
+    const auto v = hex_number(b, 0xFF);
+    if (!v) {
       std::cerr << "brakectl: " << b << ": not a hex byte\n";
       return 1;
     }
-    request.push_back(static_cast<std::uint8_t>(v));
+    request.push_back(static_cast<std::uint8_t>(*v));
   }
   if (request.empty()) return 1;
   auto t = open(target);

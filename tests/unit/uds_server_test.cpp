@@ -248,12 +248,27 @@ TEST_F(Uds, ThreeWrongKeysLockSecurityAccessOutForTenSeconds) {
   }
   ask({0x27, 0x01}, 1.0);
   EXPECT_EQ(ask(wrong, 1.0), nrc(0x27, 0x36));
+  EXPECT_EQ(server_.lockouts(), 1u);
   EXPECT_EQ(ask(wrong, 1.5), nrc(0x27, 0x24)) << "the seed answered one key";
   ask({0x3E, 0x80}, 5.0);
   ask({0x3E, 0x80}, 9.0);
   EXPECT_EQ(ask({0x27, 0x01}, 10.9), nrc(0x27, 0x37));
   EXPECT_EQ(ask({0x27, 0x01}, 11.1).size(), 18u) << "10 s later a seed again";
   unlock(11.2);
+  EXPECT_EQ(server_.unlocks(), 1u);
+}
+
+TEST(UdsDid, ASnapshotRoundTripsThroughItsTwoDids) {
+  bd::Snapshot s;
+  s.speed_mps = 15.5;
+  s.mode = 2;
+  s.target_decel_mps2 = 0.8;
+  s.measured_decel_mps2 = 0.75;
+  s.beta_hat = -0.05;
+  s.bogie_count = 4;
+  s.target_pressure_pa[3] = 210e3;
+  s.measured_pressure_pa[3] = 205e3;
+  EXPECT_EQ(bd::snapshot_of_dids(bd::train_state_values(s), bd::bogie_pressure_values(s)), s);
 }
 
 TEST(UdsNoSecret, SecurityAccessIsRefusedSoNothingCanBeCleared) {

@@ -16,6 +16,12 @@ using namespace std::chrono_literals;
 
 namespace {
 
+// Without the trailing newlines and spaces that shell tools print.
+std::string trimmed(std::string text) {
+  while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+  return text;
+}
+
 std::string capture(const std::string& command) {
   std::string out;
   FILE* p = popen(command.c_str(), "r");
@@ -23,8 +29,7 @@ std::string capture(const std::string& command) {
   char buffer[4096];
   while (const auto n = std::fread(buffer, 1, sizeof buffer, p)) out.append(buffer, n);
   pclose(p);
-  while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
-  return out;
+  return trimmed(out);
 }
 
 std::string hex_of(const std::string& text) {
@@ -73,9 +78,7 @@ std::string isotp(const std::string& request) {
   std::this_thread::sleep_for(150ms);  // bound before the request goes out
   run("echo '" + request + "' | isotpsend -s 7E0 -d 7E8 " + kIface);
   recv.wait(6s);
-  auto out = recv.out();
-  while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
-  return out;
+  return trimmed(recv.out());
 }
 
 class Uds : public System {};

@@ -73,6 +73,8 @@ class UdsServer {
   bool unlocked() const noexcept { return unlocked_; }
   std::uint64_t requests() const noexcept { return requests_; }
   std::uint64_t negatives() const noexcept { return negatives_; }
+  std::uint64_t unlocks() const noexcept { return unlocks_; }    // right keys
+  std::uint64_t lockouts() const noexcept { return lockouts_; }  // third wrong keys in a row
 
  private:
   class Writer;
@@ -94,11 +96,13 @@ class UdsServer {
   std::optional<std::array<std::uint8_t, proto::uds::kSeedBytes>> seed_;  // sent, waiting for its key
   int failed_keys_ = 0;
   double locked_out_until_s_ = -1e300;
-  std::uint64_t requests_ = 0, negatives_ = 0;
+  std::uint64_t requests_ = 0, negatives_ = 0, unlocks_ = 0, lockouts_ = 0;
 };
 
 // The snapshot as the train_state and bogie_pressures DIDs carry it.
 std::array<double, 5> train_state_values(const Snapshot& s) noexcept;
 std::array<double, 1 + 2 * proto::uds::kDidBogies> bogie_pressure_values(const Snapshot& s) noexcept;
+// And back: the snapshot those two DIDs' values describe (a tester's side).
+Snapshot snapshot_of_dids(std::span<const double> train_state, std::span<const double> bogie_pressures) noexcept;
 
 }  // namespace brake::diagnostics
