@@ -37,11 +37,13 @@ function(add_system_vcan_test name source)
     BRAKE_GATEWAYD="$<TARGET_FILE:brake-gatewayd>" BRAKE_PLANT="$<TARGET_FILE:brake-plant>"
     BRAKE_SIM="$<TARGET_FILE:brake-sim>" BRAKECTL="$<TARGET_FILE:brakectl>")
   add_dependencies(${name}_tests brake-gatewayd brake-plant brake-sim brakectl)
-  add_vcan_test(NAME ${name} COMMAND $<TARGET_FILE:${name}_tests> TIMEOUT 600)
+  add_vcan_test(NAME ${name} COMMAND $<TARGET_FILE:${name}_tests> ${ARGN} TIMEOUT 600)
 endfunction()
 add_system_vcan_test(system_vcan vcan/system_test.cpp)
 add_system_vcan_test(fault_injection_vcan vcan/fault_injection_test.cpp)
-add_system_vcan_test(uds_vcan vcan/uds_test.cpp)
+add_system_vcan_test(uds_vcan vcan/uds_test.cpp --gtest_filter=-*Flood*)
+# The flood on one CPU, where the guest's priorities alone decide what runs.
+add_vcan_test(NAME uds_flood_vcan COMMAND $<TARGET_FILE:uds_vcan_tests> --gtest_filter=*Flood* TIMEOUT 300 CPUS 1)
 
 # The systemd unit and the DEB package (label packaging).
 add_test(NAME systemd_unit_and_package

@@ -79,29 +79,35 @@ check "brakectl uds clear unlocks with the package's secret (read under PrivateU
   brakectl uds --interface "$iface" clear --secret-file "$secret"
 check "the clear is in the journal" logged warning '^fault memory: every DTC cleared by a UDS tester'
 
-echo "== watchdog and Restart= with the train on the bus =="
+echo "== the watchdog, with the unit as shipped =="
 strict_watchdog
+systemctl restart "$unit"
+wait_until 10 running
+restarted_after() { [ "$(prop NRestarts)" -gt "$1" ] && [ "$(main_pid)" != "$2" ] && running; }
+restarts=$(prop NRestarts) frozen=$(main_pid)
+kill -STOP "$frozen"
+check "a daemon frozen with SIGSTOP is restarted" wait_until 20 restarted_after "$restarts" "$frozen"
+check "the journal says the watchdog killed it" journal_says 'Watchdog timeout'
+
+# Not about the watchdog: under TCG a new instance can miss its period in its
+# first second and the shipped watchdog would restart it once more.
+echo "== Restart= with the train on the bus =="
+relax_watchdog 30s
 systemctl restart "$unit"
 wait_until 10 running
 start_recorder restarts
 brake-plant --config "$config" --scenario friction-0.5 --json >"$results/plant.json" 2>"$results/plant.err" &
 plant=$!
-sleep 4
-restarted_after() { [ "$(prop NRestarts)" -gt "$1" ] && [ "$(main_pid)" != "$2" ] && running; }
-restarts=$(prop NRestarts) frozen=$(main_pid)
-kill -STOP "$frozen"
-check "a daemon frozen with SIGSTOP is restarted" wait_until 15 restarted_after "$restarts" "$frozen"
-check "the journal says the watchdog killed it" journal_says 'Watchdog timeout'
-sleep 2
+sleep 3
 restarts=$(prop NRestarts) killed=$(main_pid)
 kill -KILL "$killed"
-check "a daemon killed with SIGKILL is restarted" wait_until 15 restarted_after "$restarts" "$killed"
+check "a daemon killed with SIGKILL is restarted" wait_until 20 restarted_after "$restarts" "$killed"
 wait "$plant"; plant_rc=$?
 stop_recorder restarts
 cat "$results/plant.err"
 check "brake-plant stopped the train (exit 0)" test "$plant_rc" = 0
 check "its bogie units braked on local backup meanwhile" grep -q 'periods braked on local backup' "$results/plant.err"
-# Per restart (a gap of more than 0.3 s in GatewayStatus): was there backup
+# The restart (a gap of more than 0.3 s in GatewayStatus): was there backup
 # braking in the gap, and how long after the new instance's first frame did
 # every bogie leave backup?
 awk '{ t = substr($1, 2, length($1) - 2) + 0 }
@@ -111,7 +117,7 @@ awk '{ t = substr($1, 2, length($1) - 2) + 0 }
   END { for (i = 1; i <= n; i++) printf "%.2f %d %s\n", gap[i], saw[i], (i in resume) ? sprintf("%.3f", resume[i]) : "never" }' \
   "$results/restarts.txt" >"$results/restarts.gaps"
 echo "restarts seen on the bus (gap s, backup in the gap, s until every bogie followed again):"; cat "$results/restarts.gaps"
-check "both restarts are seen on the bus" test "$(wc -l <"$results/restarts.gaps")" -ge 2
+check "the restart is seen on the bus, once" test "$(wc -l <"$results/restarts.gaps")" = 1
 while read -r gap saw resume; do
   check "gap of $gap s: the bogie units braked on backup" test "$saw" = 1
   check "gap of $gap s: closed loop back within 1 s ($resume s)" awk -v r="$resume" 'BEGIN { exit !(r != "never" && r <= 1.0) }'
@@ -141,8 +147,9 @@ echo "== the event recorder =="
 rec=/var/lib/brake-gateway/recordings
 brakectl events "$rec" | tee "$results/events.txt"
 check "recordings were written (DTC onsets at the starts and restarts)" test "$(grep -c '\.log$' "$results/events.txt")" -ge 1
-largest=$(ls -S "$rec"/*.log | head -n 1)
-cp "$largest" "$results/recording.log"
+# The largest recording of the train braking (others were made with no train on the bus).
+braking=$(ls -S "$rec"/*.log | while read -r f; do grep -q ' 200#' "$f" && { echo "$f"; break; }; done)
+cp "$braking" "$results/recording.log"
 decoded_clean() { brakectl decode "$1" 2>&1 >/dev/null | grep -q ' malformed=0$'; }
 check "brakectl decode reads the recording, no line malformed" decoded_clean "$results/recording.log"
 has_every_family() { for id in 100 200 300 400 500 501 502; do grep -q " $id#" "$1" || return 1; done; }
@@ -186,7 +193,7 @@ start_recorder bad-config
 start_fails() { ! systemctl start "$unit"; }
 check "systemctl start fails" start_fails
 failed() { [ "$(prop ActiveState)" = failed ]; }
-check "the unit ends failed (Restart= gives up)" wait_until 30 failed
+check "the unit ends failed (exit status 2 is not restarted)" wait_until 10 failed
 stop_recorder bad-config
 check "the journal names the file, line $line and key" journal_says "$config:$line.*priority"
 check "nothing was sent on the bus" test "$(gateway_frames bad-config)" = 0

@@ -51,6 +51,13 @@ inline Process plant(const std::string& scenario, const std::string& name) {
                   BRAKE_SOURCE_DIR "/plant/scenarios", "--json"},
                  tmp(name));
 }
+// The train as a real-time model, below the gateway's 80, as on a test bench:
+// for tests that load the VM, so that what starves is not the physics.
+inline Process realtime_plant(const std::string& scenario, const std::string& name) {
+  return Process({"chrt", "-f", "70", BRAKE_PLANT, "--interface", kIface, "--scenario", scenario, "--scenario-dir",
+                  BRAKE_SOURCE_DIR "/plant/scenarios", "--json"},
+                 tmp(name));
+}
 
 // friction-0.5 from 60 km/h: the fault tests need a brake application, not the whole stop from 140.
 inline std::string short_scenario() {
@@ -79,10 +86,11 @@ struct Seen {
   bp::Frame frame;
 };
 
-// Every frame on the bus, with its kernel receive time.
+// Every frame on the bus (or those that pass `filters`), with its kernel receive time.
 class BusRecorder {
  public:
-  BusRecorder() : socket_(kIface, {}, 0), thread_([this] { loop(); }) {}
+  explicit BusRecorder(std::vector<bs::Filter> filters = {})
+      : socket_(kIface, filters, 0), thread_([this] { loop(); }) {}
   ~BusRecorder() {
     stop_ = true;
     thread_.join();

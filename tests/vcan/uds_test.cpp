@@ -72,14 +72,40 @@ bool wait_log(const Process& p, const std::string& text, std::chrono::millisecon
   return false;
 }
 
-// One request through can-utils, the response as isotprecv prints it ("62 F1 95 ...").
-std::string isotp(const std::string& request) {
-  Process recv({"timeout", "5", "isotprecv", "-s", "7E0", "-d", "7E8", kIface}, tmp("isotprecv"));
-  std::this_thread::sleep_for(150ms);  // bound before the request goes out
-  run("echo '" + request + "' | isotpsend -s 7E0 -d 7E8 " + kIface);
-  recv.wait(6s);
-  return trimmed(recv.out());
-}
+// can-utils' tester: one isotprecv for the whole test (bound once, so no
+// response can come before a receiver is there), line-buffered by stdbuf;
+// each request goes out through isotpsend and waits for the next line.
+class CanUtilsTester {
+ public:
+  CanUtilsTester()
+      : recv_({"stdbuf", "-oL", "isotprecv", "-l", "-s", "7E0", "-d", "7E8", kIface}, tmp("isotprecv")) {
+    // Bound once TesterPresent is answered; late answers to the tries are skipped.
+    for (int i = 0; i < 50 && request("3E 00", 300ms).empty(); ++i) {
+    }
+    std::this_thread::sleep_for(500ms);
+    const auto out = recv_.out();
+    seen_ = out.rfind('\n') == std::string::npos ? 0 : out.rfind('\n') + 1;
+  }
+  ~CanUtilsTester() { recv_.signal(SIGTERM); }
+  // The response as isotprecv prints it ("62 F1 95 ..."); empty after `timeout`.
+  std::string request(const std::string& request, std::chrono::milliseconds timeout = 5s) {
+    run("echo '" + request + "' | isotpsend -s 7E0 -d 7E8 " + kIface);
+    for (auto end = std::chrono::steady_clock::now() + timeout; std::chrono::steady_clock::now() < end;) {
+      const auto out = recv_.out();
+      if (const auto eol = out.find('\n', seen_); eol != std::string::npos) {
+        auto line = trimmed(out.substr(seen_, eol - seen_));
+        seen_ = eol + 1;
+        return line;
+      }
+      std::this_thread::sleep_for(20ms);
+    }
+    return "";
+  }
+
+ private:
+  Process recv_;
+  std::size_t seen_ = 0;
+};
 
 class Uds : public System {};
 
@@ -89,10 +115,12 @@ TEST_F(Uds, RawRequestsFromCanUtilsGetByteExactResponses) {
   const auto config = uds_config();
   auto gw = uds_gatewayd(config, "gatewayd-uds-raw");
   ASSERT_TRUE(wait_log(gw, "UDS on vcan0: requests on 0x7E0, responses on 0x7E8")) << gw.err();
+  CanUtilsTester tester;
+  const auto isotp = [&](const std::string& request) { return tester.request(request); };
 
   EXPECT_EQ(isotp("22 F1 95"), "62 F1 95 " + hex_of(BRAKE_VERSION));
-  // The configuration's CRC as zlib computes it.
-  const auto crc = capture("python3 -c 'import sys, zlib; print(\"%08X\" % zlib.crc32(open(sys.argv[1], \"rb\").read()))' " + config);
+  // The configuration's CRC-32 as gzip computes it (its trailer, little-endian).
+  const auto crc = capture("gzip -c " + config + " | tail -c 8 | od -An -tx4 -N4 | tr -d ' ' | tr a-f A-F");
   ASSERT_EQ(crc.size(), 8u);
   EXPECT_EQ(isotp("22 01 00"), "62 01 00 " + crc.substr(0, 2) + " " + crc.substr(2, 2) + " " + crc.substr(4, 2) + " " +
                                   crc.substr(6, 2));
@@ -191,17 +219,31 @@ TEST_F(Uds, BrakectlReadsTheLiveValuesListsAStoredDtcAndClearsIt) {
   EXPECT_EQ(gw.wait(5s), 0) << gw.err();
 }
 
-TEST_F(Uds, AFloodOfRequestsDuringAStopChangesNeitherThePeriodNorTheBrake) {
-  const auto config = uds_config();
-  BusRecorder bus;
-  auto gw = uds_gatewayd(config, "gatewayd-uds-flood");
-  ASSERT_TRUE(wait_log(gw, "UDS on vcan0")) << gw.err();
-  auto train = plant(short_scenario(), "plant-uds-flood");
-  // Requests back to back until the train stands: the largest responses (a
-  // multi-frame DID set, every DTC) and malformed ones.
+namespace {
+
+struct Stop {
+  nlohmann::json can;
+  std::uint64_t overruns = 0, late_periods = 0;
+  std::size_t status_frames = 0;
+  double status_span_s = 0;
+  unsigned asked = 0, answered = 0;
+};
+
+// A stop from 60 km/h with the gateway's UDS server up, and with or without a
+// tester sending requests back to back the whole time: the largest responses
+// (a multi-frame DID set, every DTC) and malformed ones.
+Stop stop_with(bool flooded, const std::string& name) {
+  // GatewayStatus only: the flood's thousands of frames a second would
+  // overflow the receive queue of a recorder that shares the one CPU.
+  BusRecorder bus({bs::Filter::standard(0x500, 0x7FF)});
+  auto gw = uds_gatewayd(uds_config(), "gatewayd-" + name);
+  EXPECT_TRUE(wait_log(gw, "UDS on vcan0")) << gw.err();
+  auto train = realtime_plant(short_scenario(), "plant-" + name);
   std::atomic<bool> stop{false};
+  Stop r;
   std::atomic<unsigned> answered{0}, asked{0};
   std::thread flood([&] {
+    if (!flooded) return;
     brake::socketcan::IsoTpSocket tester(kIface, 0x7E8, 0x7E0);
     const std::vector<std::vector<std::uint8_t>> requests{
         {0x22, 0x02, 0x00, 0x02, 0x01, 0x02, 0x02, 0x01, 0x01}, {0x19, 0x0A}, {0x19, 0x02, 0xFF}, {0x22}, {0x99, 1}};
@@ -212,39 +254,52 @@ TEST_F(Uds, AFloodOfRequestsDuringAStopChangesNeitherThePeriodNorTheBrake) {
         ++answered;
     }
   });
-  ASSERT_EQ(train.wait(), 0) << train.err();
+  EXPECT_EQ(train.wait(), 0) << train.err();
   stop = true;
   flood.join();
   gw.signal(SIGTERM);
   EXPECT_EQ(gw.wait(5s), 0) << gw.err();
-  const auto frames = bus.frames();
-
-  Process sim({BRAKE_SIM, "--scenario", short_scenario(), "--mode", "decel", "--json"}, tmp("sim-uds-flood"));
-  ASSERT_EQ(sim.wait(), 0) << sim.err();
-  const auto can = last_json_line(train.out());
-  const auto lockstep = last_json_line(sim.out());
-  std::cout << "UDS requests " << asked << ", answered " << answered << "\nCAN:      " << can.dump()
-            << "\nlockstep: " << lockstep.dump() << "\n";
-  EXPECT_GT(answered.load(), 200u) << "the flood did not flood";
-  EXPECT_EQ(answered.load(), asked.load()) << "every request was answered";
-  // The brake: as in lockstep, as the closed-loop test without a tester asks.
-  EXPECT_TRUE(can["stopped"].get<bool>());
-  const double can_max = std::abs(can["max_inst_decel_diff"].get<double>());
-  EXPECT_LE(can_max, std::abs(lockstep["max_inst_decel_diff"].get<double>()) + 0.03);
-  EXPECT_LE(can_max, 0.12);
-  EXPECT_NEAR(can["stop_distance_m"].get<double>(), lockstep["stop_distance_m"].get<double>(),
-              0.02 * lockstep["stop_distance_m"].get<double>());
-  // The period: a status frame every 10 ms of the stop, and the loop's own counters.
-  std::size_t status = 0;
+  EXPECT_EQ(exit_count(gw.err(), "heap allocations in the running loop:"), 0u) << gw.err();
+  r.can = last_json_line(train.out());
+  r.overruns = exit_count(gw.err(), "overruns");
+  r.late_periods = exit_count(gw.err(), "late periods");
+  r.asked = asked;
+  r.answered = answered;
   double first = 0, last = 0;
-  for (const auto& s : frames) {
+  for (const auto& s : bus.frames()) {
     if (s.frame.id != 0x500) continue;
-    if (!status++) first = s.time_s;
+    if (!r.status_frames++) first = s.time_s;
     last = s.time_s;
   }
-  const double expected = (last - first) / 0.010;
-  std::cout << "status frames " << status << " in " << (last - first) << " s; " << gw.err().substr(gw.err().rfind("stopped after")) << "\n";
-  EXPECT_GE(static_cast<double>(status), 0.95 * expected);
-  EXPECT_LE(exit_count(gw.err(), "overruns"), 10u) << gw.err();
-  EXPECT_EQ(exit_count(gw.err(), "heap allocations in the running loop:"), 0u) << gw.err();
+  r.status_span_s = last - first;
+  std::cout << name << ": " << r.can.dump() << "\n  status frames " << r.status_frames << " in " << r.status_span_s
+            << " s; " << gw.err().substr(gw.err().rfind("stopped after")) << "\n";
+  return r;
+}
+
+}  // namespace
+
+// Against the same stop without a tester, in the same VM (of one CPU, so that
+// the host's scheduling hits both runs alike): under TCG the loop runs late
+// now and then anyway, and that is not the flood's doing.
+TEST_F(Uds, AFloodOfRequestsDuringAStopChangesNeitherThePeriodNorTheBrake) {
+  const auto quiet = stop_with(false, "uds-quiet");
+  const auto flooded = stop_with(true, "uds-flood");
+  std::cout << "UDS requests " << flooded.asked << ", answered " << flooded.answered << "\n";
+  EXPECT_GT(flooded.answered, 200u) << "the flood did not flood";
+  EXPECT_EQ(flooded.answered, flooded.asked) << "every request was answered";
+  // The brake: as without the tester. The average and the distance, not the
+  // largest instantaneous error: a few late periods under TCG move that by
+  // up to 0.07 in either run (the closed-loop test holds the envelope).
+  ASSERT_TRUE(quiet.can["stopped"].get<bool>());
+  EXPECT_TRUE(flooded.can["stopped"].get<bool>());
+  EXPECT_NEAR(flooded.can["avg_decel_diff"].get<double>(), quiet.can["avg_decel_diff"].get<double>(), 0.02);
+  EXPECT_NEAR(flooded.can["stop_distance_m"].get<double>(), quiet.can["stop_distance_m"].get<double>(),
+              0.02 * quiet.can["stop_distance_m"].get<double>());
+  // The period: a status frame every 10 ms of the stop, and the loop's own
+  // counters no worse than without the tester (plus what TCG adds by chance).
+  for (const auto* s : {&quiet, &flooded})
+    EXPECT_GE(static_cast<double>(s->status_frames), 0.95 * s->status_span_s / 0.010);
+  EXPECT_LE(flooded.overruns, 2 * quiet.overruns + 10);
+  EXPECT_LE(flooded.late_periods, 2 * quiet.late_periods + 10);
 }
