@@ -6,7 +6,7 @@ add_executable(unit_tests
   unit/busload_test.cpp
   unit/beta_estimator_test.cpp unit/curve_test.cpp unit/controller_test.cpp
   unit/plant_test.cpp unit/true_train_test.cpp unit/campaign_test.cpp unit/can_bus_timing_test.cpp unit/supervision_test.cpp unit/holding_brake_test.cpp unit/gain_disturbance_estimator_test.cpp unit/reference_speed_test.cpp unit/gateway_test.cpp unit/gateway_config_test.cpp
-  unit/dtc_test.cpp unit/fault_memory_test.cpp unit/fault_memory_file_test.cpp unit/fault_store_test.cpp unit/event_recorder_test.cpp unit/uds_server_test.cpp)
+  unit/dtc_test.cpp unit/fault_memory_test.cpp unit/fault_memory_file_test.cpp unit/fault_store_test.cpp unit/event_recorder_test.cpp unit/uds_server_test.cpp unit/redundancy_test.cpp)
 target_link_libraries(unit_tests PRIVATE brake_proto brake_control brake_plant brake_campaign brake_gateway brake_config brake_diagnostics brake_diagnostics_io brake_alloc_counter brake_warnings GTest::gtest_main)
 target_compile_definitions(unit_tests PRIVATE BRAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(unit_tests PROPERTIES LABELS unit)
@@ -42,6 +42,7 @@ endfunction()
 add_system_vcan_test(system_vcan vcan/system_test.cpp)
 add_system_vcan_test(fault_injection_vcan vcan/fault_injection_test.cpp)
 add_system_vcan_test(uds_vcan vcan/uds_test.cpp --gtest_filter=-*Flood*)
+add_system_vcan_test(redundancy_vcan vcan/redundancy_test.cpp)
 # The flood on one CPU, where the guest's priorities alone decide what runs.
 add_vcan_test(NAME uds_flood_vcan COMMAND $<TARGET_FILE:uds_vcan_tests> --gtest_filter=*Flood* TIMEOUT 300 CPUS 1)
 

@@ -84,6 +84,8 @@ const std::vector<std::string>& known_keys() {
         "realtime.priority", "realtime.cpu", "realtime.lock_memory",
         "recorder.enabled", "recorder.before_s", "recorder.after_s", "recorder.max_files", "recorder.max_total_mib",
         "uds.enabled", "uds.request_id", "uds.response_id", "uds.session_timeout_s", "uds.padding", "uds.secret_file",
+        "redundancy.enabled", "redundancy.node", "redundancy.priority", "redundancy.takeover_periods",
+        "redundancy.listen_ms",
         "timeouts.command_ms", "timeouts.feedback_ms", "timeouts.ed_ms",
         "control.mode", "control.period_ms", "control.slide_rule",
         "train.cars[].motor", "train.cars[].tare_mass_kg", "train.cars[].aw3_payload_kg",
@@ -155,6 +157,13 @@ GatewayConfig parse_gateway_config(std::string_view toml_text, const std::string
   g.uds.padding = static_cast<int>(r.integer("uds.padding", g.uds.padding, -1, 0xFF));
   g.uds.secret_file = r.text("uds.secret_file", g.uds.secret_file);
 
+  auto& red = g.redundancy;
+  red.enabled = r.boolean("redundancy.enabled", red.enabled);
+  red.node = static_cast<std::uint8_t>(r.integer("redundancy.node", red.node, 0, gateway::kMaxNodes - 1));
+  red.priority = static_cast<std::uint8_t>(r.integer("redundancy.priority", red.priority, 1, 15));
+  red.takeover_periods = static_cast<unsigned>(r.integer("redundancy.takeover_periods", red.takeover_periods, 1, 50));
+  red.listen_s = static_cast<double>(r.integer("redundancy.listen_ms", std::lround(red.listen_s * 1e3), 10, 10000)) * 1e-3;
+
   auto& k = g.control.control;
   if (r.find("control.mode")) {
     const auto mode = control::mode_from_name(r.text("control.mode", ""));
@@ -170,6 +179,9 @@ GatewayConfig parse_gateway_config(std::string_view toml_text, const std::string
   g.timeouts.command_s = timeout("timeouts.command_ms", g.timeouts.command_s);
   g.timeouts.feedback_s = timeout("timeouts.feedback_ms", g.timeouts.feedback_s);
   g.timeouts.ed_s = timeout("timeouts.ed_ms", g.timeouts.ed_s);
+  // The partner's absence is judged on its frames of the last takeover time: at least two of them.
+  if (red.enabled && red.listen_s < 2 * red.takeover_periods * k.period_s)
+    r.fail("redundancy.listen_ms", "shorter than two takeover times");
 
   // Ranges here only keep values finite and sane; control::validate() below has the engineering limits.
   auto num = [&](const std::string& key, double fallback) { return r.number(key, fallback, -1e9, 1e9); };

@@ -75,7 +75,7 @@ bool InputImage::receive(const proto::Frame& frame, double now_s) noexcept {
   // A sender silent past its timeout restarts its counter sequence.
   if (!sender->fresh(now_s)) sender->counter.reset();
   if (!bp::accepted(sender->counter.check(d.counter))) return reject(Rejection::counter);
-  sender->last_s = now_s;
+  sender->last_s = last_accepted_s_ = now_s;
   store(d);
   return true;
 }

@@ -18,12 +18,16 @@ namespace bp = brake::proto;
 using socketcan::ReceiveResult;
 using socketcan::SendResult;
 
-// Kernel filters: only the gateway's inputs reach the socket.
+// Kernel filters: only the protocol's frames reach the socket, one filter per
+// message family: the train's inputs, and another gateway's (hot standby, or
+// a foreign master). The kernel never loops the socket's own frames back.
 std::vector<socketcan::Filter> input_filters() {
   std::vector<socketcan::Filter> filters;
   for (const auto& m : bp::kCatalogue) {
-    if (m.sender == bp::Sender::gateway) continue;
-    filters.push_back(socketcan::Filter::standard(m.base_id, m.addressing == bp::Addressing::single ? 0x7FF : 0x700));
+    std::uint32_t mask = 0x700;
+    if (m.addressing == bp::Addressing::single) mask = 0x7FF;
+    if (m.addressing == bp::Addressing::per_node) mask = 0x7FF & ~((bp::kMaxGatewayNodes - 1) * bp::kNodeIdStride);
+    filters.push_back(socketcan::Filter::standard(m.base_id, mask));
   }
   return filters;
 }
@@ -49,7 +53,7 @@ GatewayService::GatewayService(boost::asio::io_context& io, const config::Gatewa
                                const std::string& state_directory)
     : config_(config),
       log_(log),
-      gateway_(config.control, config.timeouts),
+      gateway_(config.control, config.timeouts, config.redundancy),
       channel_(io, config.interface, input_filters(), socketcan::error_all),
       timer_(io, std::chrono::nanoseconds(std::llround(config.control.control.period_s * 1e9))),
       period_s_(config.control.control.period_s) {
@@ -255,6 +259,8 @@ void GatewayService::report(double now_s) {
   }
   logged_failed_bogies_ = status.failed_bogies;
 
+  report_redundancy();
+
   const auto& rejected = gateway_.inputs().rejections();
   if (rejected.total() != logged_rejections_ && rejection_log_.allow(now_s, held)) {
     log_.warn("rejected input frames: {} (length {}, crc {}, out of range {}, counter {}, unexpected sender {})",
@@ -267,9 +273,13 @@ void GatewayService::report(double now_s) {
   report_diagnostics();
   if (now_s - last_status_s_ >= 1.0 || !ready_) {
     last_status_s_ = now_s;
+    const auto& redundancy = gateway_.redundancy();
     std::snprintf(status_text_.data(), status_text_.size(),
-                  "mode=%s%s faults=%s decel_error=%+.2f rejected=%" PRIu64 " overruns=%" PRIu64 " bus_errors=%" PRIu64,
-                  mode_name(status.mode).data(), status.degraded ? "(degraded)" : "", fault_text(flags).data(),
+                  "mode=%s%s%s%s faults=%s decel_error=%+.2f rejected=%" PRIu64 " overruns=%" PRIu64
+                  " bus_errors=%" PRIu64,
+                  mode_name(status.mode).data(), status.degraded ? "(degraded)" : "",
+                  redundancy.config().enabled ? " role=" : "",
+                  redundancy.config().enabled ? gateway::to_string(redundancy.role()) : "", fault_text(flags).data(),
                   status.decel_error_mps2, rejected.total(), counters.overruns, counters.bus_errors);
     if (ready_) notifier_.status(status_text_.data());
   }
@@ -287,6 +297,25 @@ void GatewayService::report(double now_s) {
       periods_at_watchdog_ = periods_;
     }
   }
+}
+
+void GatewayService::report_redundancy() {
+  const auto& r = gateway_.redundancy();
+  if (r.role() != logged_role_) {
+    const auto& c = r.config();
+    if (r.took_over())
+      log_.warn("hot standby: node {} took over as master (no frame of the master for {} periods)", c.node,
+                c.takeover_periods);
+    else if (r.role() == gateway::Role::standby && logged_role_ == gateway::Role::master)
+      log_.warn("hot standby: node {} yields to the other master and is standby", c.node);
+    else if (r.role() != gateway::Role::single)
+      log_.info("hot standby: node {} (priority {}) is {}", c.node, c.priority, gateway::to_string(r.role()));
+    logged_role_ = r.role();
+  }
+  if (r.foreign_master() && !logged_foreign_)
+    log_.error("foreign master: a CarTarget or gateway frame on the bus that no configured partner sent ({} so far)",
+               r.foreign_count());
+  logged_foreign_ = r.foreign_master();
 }
 
 void GatewayService::record_faults(double now_s) {

@@ -50,6 +50,7 @@ class GatewayService {
   void report(double now_s);
   void record_faults(double now_s);
   void report_diagnostics();
+  void report_redundancy();
   void start_uds();
   void publish_faults();
   void serve_diagnostics(const diagnostics::Snapshot& snapshot);
@@ -76,6 +77,8 @@ class GatewayService {
   std::uint64_t periods_at_watchdog_ = 0;
   std::array<char, 384> status_text_{};
   std::uint16_t logged_failed_bogies_ = 0;
+  gateway::Role logged_role_ = gateway::Role::single;
+  bool logged_foreign_ = false;
   // The fault memory, and where it is kept.
   diagnostics::FaultMemory fault_memory_;
   std::optional<diagnostics::FaultStore> fault_store_;

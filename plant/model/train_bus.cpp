@@ -76,7 +76,7 @@ void TrainBus::receive(const proto::Frame& frame, double now_s) noexcept {
   }
   if (d.message->kind == bp::MessageKind::gateway_status) {
     namespace s = bp::gateway_status;
-    gateway_ = {static_cast<int>(d.values[s::mode]), d.values[s::beta_hat], d.values[s::beta_hat_final]};
+    gateways_[d.instance] = {static_cast<int>(d.values[s::mode]), d.values[s::beta_hat], d.values[s::beta_hat_final]};
     return;
   }
   if (d.message->kind == bp::MessageKind::gateway_health) {
@@ -86,6 +86,9 @@ void TrainBus::receive(const proto::Frame& frame, double now_s) noexcept {
   if (d.message->kind == bp::MessageKind::gateway_supervision) {
     namespace s = bp::gateway_supervision;
     bogies_failed_seen_ |= static_cast<std::uint16_t>(d.values[s::failed_bogies]);
+    const auto role = static_cast<bp::GatewayRole>(d.values[s::role]);
+    if (role != bp::GatewayRole::master && role != bp::GatewayRole::single) return;  // a standby's is not the train's
+    master_node_ = d.instance;
     holding_now_ = d.values[s::holding_brake] != 0;
     holding_seen_ = holding_seen_ || holding_now_;
     rollback_seen_ = rollback_seen_ || d.values[s::rollback] != 0;

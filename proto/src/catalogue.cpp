@@ -29,7 +29,7 @@ static_assert([] {
 std::optional<Address> find_address(std::uint32_t id, bool extended) noexcept {
   if (extended || id >= kStandardIds || kMessageOfId[id] == 0) return std::nullopt;
   const auto& m = kCatalogue[kMessageOfId[id] - 1];
-  return Address{&m, static_cast<std::uint8_t>(id - m.base_id)};
+  return Address{&m, static_cast<std::uint8_t>((id - m.base_id) / m.stride())};
 }
 
 const MessageSpec* find_message(std::string_view name) noexcept {
@@ -40,7 +40,9 @@ const MessageSpec* find_message(std::string_view name) noexcept {
 
 namespace {
 
-// Writes "<prefix>", "<prefix>_C<car>" or "<prefix>_C<car>B<bogie>" (1-based).
+// Writes "<prefix>", "<prefix>_C<car>" or "<prefix>_C<car>B<bogie>" (1-based),
+// or "<prefix>_N<node>" for gateway nodes from 1 (node 0 is the plain name, as
+// a single gateway's frames always were).
 std::size_t addressed_name(std::string_view prefix, Addressing addressing, std::size_t instance,
                            std::span<char> out) noexcept {
   std::size_t n = 0;
@@ -66,6 +68,11 @@ std::size_t addressed_name(std::string_view prefix, Addressing addressing, std::
       put("B");
       put_number(instance % kBogiesPerCar + 1);
       break;
+    case Addressing::per_node:
+      if (instance == 0) break;
+      put("_N");
+      put_number(instance);
+      break;
   }
   return n;
 }
@@ -79,7 +86,10 @@ std::size_t instance_name(const MessageSpec& message, std::size_t instance, std:
 std::size_t sender_node(const MessageSpec& message, std::size_t instance, std::span<char> out) noexcept {
   switch (message.sender) {
     case Sender::tcms: return addressed_name("Tcms", Addressing::single, 0, out);
-    case Sender::gateway: return addressed_name("Gateway", Addressing::single, 0, out);
+    case Sender::gateway:
+      return addressed_name("Gateway", message.addressing == Addressing::per_node ? Addressing::per_node
+                                                                                  : Addressing::single,
+                            instance, out);
     case Sender::bogie_unit: return addressed_name("Bogie", message.addressing, instance, out);
     case Sender::traction_unit: return addressed_name("Tcu", message.addressing, instance, out);
   }

@@ -46,7 +46,9 @@ std::string make_dbc() {
   out += "VERSION \"brake-gateway 1\"\n\n\n";
   out += "NS_ :\n\tNS_DESC_\n\tCM_\n\tBA_DEF_\n\tBA_\n\tVAL_\n\tBA_DEF_DEF_\n\n";
   out += "BS_:\n\n";
-  out += "BU_: Gateway Tcms";
+  out += "BU_: Gateway";
+  for (std::size_t n = 1; n < kMaxGatewayNodes; ++n) out += " " + sender_node(spec(MessageKind::gateway_status), n);
+  out += " Tcms";
   for (std::size_t b = 0; b < kMaxBogies; ++b) out += " " + sender_node(spec(MessageKind::bogie_feedback), b);
   for (std::size_t c = 0; c < kMaxCars; ++c) out += " " + sender_node(spec(MessageKind::ed_feedback), c);
   out += "\n\n";

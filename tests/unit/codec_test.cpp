@@ -126,7 +126,11 @@ TEST(Catalogue, EveryStandardIdFindsItsMessageOrNone) {
     EXPECT_LT(address->instance, address->message->instances());
     EXPECT_FALSE(bp::find_address(id, true)) << id;
   }
-  EXPECT_EQ(ours, 1 + bp::kMaxBogies + 2 * bp::kMaxCars + 3);  // command, feedback, ED, targets, status, health, supervision
+  // command, feedback, ED, targets, and status, health, supervision per gateway node
+  EXPECT_EQ(ours, 1 + bp::kMaxBogies + 2 * bp::kMaxCars + 3 * bp::kMaxGatewayNodes);
+  EXPECT_EQ(bp::find_address(0x50A, false)->message->kind, bp::MessageKind::gateway_supervision);
+  EXPECT_EQ(bp::find_address(0x50A, false)->instance, 1);
+  EXPECT_FALSE(bp::find_address(0x50B, false));
   EXPECT_EQ(bp::find_address(0x200 + bp::kMaxBogies - 1, false)->instance, bp::kMaxBogies - 1);
   EXPECT_FALSE(bp::find_address(0x200 + bp::kMaxBogies, false));
   EXPECT_FALSE(bp::find_address(0x503, false));

@@ -173,6 +173,23 @@ TEST(GatewayConfig, UdsIdsAreElevenBitDistinctAndNotTheBrakeProtocols) {
   EXPECT_NE(error_of("[uds]\nsession_timeout_s = 0.5\n").find("uds.session_timeout_s"), std::string::npos);
 }
 
+TEST(GatewayConfig, RedundancyIsOffByDefaultAndRangeChecked) {
+  const auto off = bcf::parse_gateway_config("", "gw.toml").redundancy;
+  EXPECT_FALSE(off.enabled) << "a single gateway, as before";
+  EXPECT_EQ(off.takeover_periods, 2u);
+  const auto g = bcf::parse_gateway_config(
+      "[redundancy]\nenabled = true\nnode = 1\npriority = 7\ntakeover_periods = 3\nlisten_ms = 250\n", "gw.toml");
+  EXPECT_TRUE(g.redundancy.enabled);
+  EXPECT_EQ(g.redundancy.node, 1);
+  EXPECT_EQ(g.redundancy.priority, 7);
+  EXPECT_EQ(g.redundancy.takeover_periods, 3u);
+  EXPECT_DOUBLE_EQ(g.redundancy.listen_s, 0.25);
+  EXPECT_EQ(error_of("[redundancy]\nnode = 2\n"), "gw.toml:2: redundancy.node: must be between 0 and 1");
+  EXPECT_EQ(error_of("[redundancy]\npriority = 0\n"), "gw.toml:2: redundancy.priority: must be between 1 and 15");
+  EXPECT_EQ(error_of("[redundancy]\nenabled = true\ntakeover_periods = 10\nlisten_ms = 150\n"),
+            "gw.toml:4: redundancy.listen_ms: shorter than two takeover times");
+}
+
 TEST(GatewayConfig, TheFileCrcIsZlibsCrc32OfItsBytes) {
   const auto file = std::filesystem::temp_directory_path() / "brake-crc-test.toml";
   std::ofstream(file) << "hello";  // not a valid configuration: parsed as TOML, "hello" is a key without value

@@ -248,3 +248,111 @@ TEST(TrainBus, BogieUnitsGoToBackupWhenTargetsAreOlderThan25ms) {
   const auto frames = train.bus.frames(train.model, true);
   EXPECT_EQ(decode(frames[1]).values[bp::bogie_feedback::backup_active], 1);
 }
+
+// Hot standby in lockstep: two gateways hear the train and each other (a
+// socket never hears its own frames), B 3 ms after A in the period.
+namespace {
+
+struct TwoGateways {
+  Train train;
+  bg::Gateway a{train.config, {}, {true, 0, 2, 2, 0.1}};
+  bg::Gateway b{train.config, {}, {true, 1, 1, 2, 0.1}};
+  double a_dies_s = 1e9;
+  // Per period: who sent CarTarget; and at the takeover the targets either side of it.
+  int periods_both = 0, periods_none = 0, periods_backup = 0;
+  double last_a_target_s = -1, first_b_target_s = -1;
+  std::array<double, bp::kMaxBogies> last_a_targets{}, first_b_targets{};
+
+  void run() {
+    static constexpr long kSteps = std::lround(kPeriod / bpl::TrainModel::kStep);
+    for (long step = 0; !train.model.finished() && train.model.time_s() < 120; ++step) {
+      const double now = train.model.time_s();
+      const long in_period = step % kSteps;
+      const bool a_alive = now < a_dies_s;
+      if (in_period == 0) {
+        for (const auto& f : train.bus.frames(train.model, true)) {
+          if (a_alive) a.receive(f, now);
+          b.receive(f, now);
+        }
+        if (a_alive) {
+          bool sent = false;
+          for (const auto& f : a.step(now)) {
+            b.receive(f, now);
+            train.bus.receive(f, now);
+            if (const auto d = decode(f); d.message->kind == bp::MessageKind::car_target) {
+              sent = true;
+              last_a_target_s = now;
+              last_a_targets[2 * d.instance] = d.values[bp::car_target::bogie1_target_pressure];
+              last_a_targets[2 * d.instance + 1] = d.values[bp::car_target::bogie2_target_pressure];
+            }
+          }
+          a_sent_ = sent;
+        } else {
+          a_sent_ = false;
+        }
+      }
+      if (in_period == 3) {
+        bool b_sent = false;
+        for (const auto& f : b.step(now)) {
+          if (a_alive) a.receive(f, now);
+          train.bus.receive(f, now);
+          if (const auto d = decode(f); d.message->kind == bp::MessageKind::car_target) {
+            b_sent = true;
+            if (first_b_target_s < 0) {
+              first_b_target_s = now;
+              first_b_targets[2 * d.instance] = d.values[bp::car_target::bogie1_target_pressure];
+              first_b_targets[2 * d.instance + 1] = d.values[bp::car_target::bogie2_target_pressure];
+            } else if (now == first_b_target_s) {
+              first_b_targets[2 * d.instance] = d.values[bp::car_target::bogie1_target_pressure];
+              first_b_targets[2 * d.instance + 1] = d.values[bp::car_target::bogie2_target_pressure];
+            }
+          }
+        }
+        if (now > 0.2) {  // after the listen time
+          periods_both += a_sent_ && b_sent;
+          periods_none += !a_sent_ && !b_sent;
+        }
+      }
+      const auto targets = train.bus.targets(now);
+      periods_backup += in_period == 0 && !targets.fresh && now > 0.2;
+      train.model.step(targets);
+    }
+  }
+
+ private:
+  bool a_sent_ = false;
+};
+
+}  // namespace
+
+TEST(HotStandby, OneMasterWhileBothRunAndTheStandbyTakesOverBumplesslyWhenItDies) {
+  TwoGateways both;
+  both.run();
+  EXPECT_EQ(both.periods_both, 0);
+  EXPECT_EQ(both.periods_none, 0);
+  EXPECT_EQ(both.b.redundancy().role(), bg::Role::standby);
+  EXPECT_EQ(both.a.redundancy().role(), bg::Role::master) << "the higher priority";
+  EXPECT_LT(both.first_b_target_s, 0) << "the standby never sent a target";
+  ASSERT_TRUE(both.train.model.finished());
+
+  TwoGateways killed;
+  killed.a_dies_s = 8.0;  // mid-brake
+  killed.run();
+  ASSERT_TRUE(killed.train.model.finished());
+  EXPECT_EQ(killed.b.redundancy().role(), bg::Role::master);
+  // Within the takeover time plus one period of doubt, and before the bogie
+  // units' 25 ms: no period on backup.
+  const double gap_s = killed.first_b_target_s - killed.last_a_target_s;
+  EXPECT_GT(gap_s, 2 * kPeriod);
+  EXPECT_LE(gap_s, 3 * kPeriod);
+  EXPECT_EQ(killed.periods_backup, 0);
+  EXPECT_EQ(killed.periods_both, 0);
+  EXPECT_EQ(killed.train.bus.rejected_frames(), 0u) << "the alive counters went on from the master's";
+  // Bumpless: no target moved by more than the rate limit over the gap.
+  const double rate_step = killed.train.config.train.pressure_rate_limit_pa_per_s * kPeriod;
+  for (std::size_t i = 0; i < killed.train.config.train.bogie_count(); ++i)
+    EXPECT_LE(std::abs(killed.first_b_targets[i] - killed.last_a_targets[i]), rate_step + 1000) << "bogie " << i + 1;
+  // And the stop is the stop without the failure.
+  EXPECT_NEAR(killed.train.model.stop_position_m(), both.train.model.stop_position_m(),
+              0.01 * both.train.model.stop_position_m());
+}

@@ -14,7 +14,8 @@
 //   0x200 + 2c+b  BogieFeedback (car c, bogie b, 0-based)  bogie unit -> gateway
 //   0x300 + c     EdFeedback            traction unit of motor car c -> gateway
 //   0x400 + c     CarTarget             gateway -> bogie units and traction unit of car c
-//   0x500..0x502  GatewayStatus, GatewayHealth, GatewaySupervision   gateway -> TCMS and diagnosis
+//   0x500..0x502  GatewayStatus, GatewayHealth, GatewaySupervision   gateway node 0 -> TCMS and diagnosis
+//   0x508..0x50A  the same of gateway node 1 (hot standby: GatewayStatus_N1 ...)
 // All physical values are SI: m/s, m/s^2, Pa, N.
 #include <array>
 #include <cstddef>
@@ -29,6 +30,8 @@ inline constexpr std::size_t kMaxCars = 8;
 inline constexpr std::size_t kBogiesPerCar = 2;
 inline constexpr std::size_t kAxlesPerBogie = 2;
 inline constexpr std::size_t kMaxBogies = kMaxCars * kBogiesPerCar;
+inline constexpr std::size_t kMaxGatewayNodes = 2;
+inline constexpr std::uint32_t kNodeIdStride = 8;  // node n's status frames are 0x500 + 8n ..
 inline constexpr std::uint8_t kFrameLength = 8;
 inline constexpr std::size_t kMaxSignals = 12;
 inline constexpr std::uint8_t kCounterModulo = 16;
@@ -58,7 +61,7 @@ struct SignalSpec {
 enum class Sender : std::uint8_t { tcms, bogie_unit, traction_unit, gateway };
 
 // How instances of a message are addressed in the ID.
-enum class Addressing : std::uint8_t { single, per_car, per_bogie };
+enum class Addressing : std::uint8_t { single, per_car, per_bogie, per_node };
 
 enum class MessageKind : std::uint8_t {
   brake_command,
@@ -85,10 +88,14 @@ struct MessageSpec {
       case Addressing::single: return 1;
       case Addressing::per_car: return kMaxCars;
       case Addressing::per_bogie: return kMaxBogies;
+      case Addressing::per_node: return kMaxGatewayNodes;
     }
     return 1;
   }
-  constexpr std::uint32_t id(std::size_t instance) const { return base_id + static_cast<std::uint32_t>(instance); }
+  constexpr std::uint32_t stride() const { return addressing == Addressing::per_node ? kNodeIdStride : 1; }
+  constexpr std::uint32_t id(std::size_t instance) const {
+    return base_id + static_cast<std::uint32_t>(instance) * stride();
+  }
 };
 
 // ---- signal indices, in catalogue order --------------------------------------
@@ -104,7 +111,7 @@ namespace ed_feedback {
 enum Signal : std::size_t { ed_force_achieved, ed_force_available, ed_fault, tractive_effort, count };
 }
 namespace car_target {
-enum Signal : std::size_t { bogie1_target_pressure, bogie2_target_pressure, ed_force_request, emergency, count };
+enum Signal : std::size_t { bogie1_target_pressure, bogie2_target_pressure, ed_force_request, emergency, node, count };
 }
 namespace gateway_status {
 enum Signal : std::size_t {
@@ -117,13 +124,17 @@ enum Signal : std::size_t {
 };
 }
 namespace gateway_supervision {
-enum Signal : std::size_t { failed_bogies, decel_error, load_ratio, holding_brake, rollback, count };
+enum Signal : std::size_t {
+  failed_bogies, decel_error, load_ratio, holding_brake, rollback, node, role, priority, foreign_master, ready, count
+};
 }
 
 // Values of BrakeCommand.brake_mode.
 enum class BrakeMode : std::uint8_t { release = 0, service = 1, fast = 2, emergency = 3, ato = 4 };
 // Values of GatewayStatus.mode.
 enum class GatewayMode : std::uint8_t { offline = 0, nominal = 1, decel = 2, pi = 3, adaptive = 4 };
+// Values of GatewaySupervision.role (hot standby).
+enum class GatewayRole : std::uint8_t { single = 0, listening = 1, standby = 2, master = 3 };
 
 // Bits of GatewayHealth.fault_flags.
 enum FaultBit : std::uint16_t {
@@ -153,6 +164,7 @@ inline constexpr std::array<ValueName, 16> kFaultBitNames{{
 
 inline constexpr std::array<ValueName, 5> kBrakeModeNames{{
     {0, "release"}, {1, "service"}, {2, "fast"}, {3, "emergency"}, {4, "ato"}}};
+inline constexpr std::array<ValueName, 4> kRoleNames{{{0, "single"}, {1, "listening"}, {2, "standby"}, {3, "master"}}};
 inline constexpr std::array<ValueName, 5> kGatewayModeNames{{
     {0, "offline"}, {1, "nominal"}, {2, "decel"}, {3, "pi"}, {4, "adaptive"}}};
 
@@ -187,6 +199,7 @@ inline constexpr std::array<SignalSpec, car_target::count> kCarTargetSignals{{
     {"bogie2_target_pressure", 22, 10, 1000, 0, 0, 1000e3, "Pa", "Target brake cylinder pressure of bogie 2"},
     {"ed_force_request", 32, 12, 100, 0, 0, 400e3, "N", "Electro-dynamic brake force requested from the car"},
     {"emergency", 44, 1, 1, 0, 0, 1, "", "Emergency braking: bogie units apply emergency pressure"},
+    {"node", 45, 1, 1, 0, 0, 1, "", "The gateway that sent it (hot standby: the master's node)"},
 }};
 
 inline constexpr std::array<SignalSpec, gateway_status::count> kGatewayStatusSignals{{
@@ -214,6 +227,11 @@ inline constexpr std::array<SignalSpec, gateway_supervision::count> kGatewaySupe
     {"load_ratio", 40, 9, 0.01, 0, 0, 5.11, "", "Mass the closed loop brakes as over the load reading's (above 1: heavier or weaker pads)"},
     {"holding_brake", 49, 1, 1, 0, 0, 1, "", "Holding brake applied at standstill"},
     {"rollback", 50, 1, 1, 0, 0, 1, "", "The train moved while held: full-service braking until traction is requested"},
+    {"node", 51, 1, 1, 0, 0, 1, "", "Which gateway this is (hot standby): its status frames are 0x500 + 8 * node"},
+    {"role", 52, 2, 1, 0, 0, 3, "", "Hot standby role: single (no standby), listening (start-up), standby, master (sends CarTarget)", kRoleNames},
+    {"priority", 54, 4, 1, 0, 0, 15, "", "Hot standby priority: of two masters the higher one stays"},
+    {"foreign_master", 58, 1, 1, 0, 0, 1, "", "A CarTarget or gateway frame that no configured partner sent is on the bus"},
+    {"ready", 59, 1, 1, 0, 0, 1, "", "Inputs fresh and bus up: this unit could be master"},
 }};
 
 inline constexpr std::array<MessageSpec, kMessageKinds> kCatalogue{{
@@ -225,11 +243,11 @@ inline constexpr std::array<MessageSpec, kMessageKinds> kCatalogue{{
      "Electro-dynamic brake feedback of one motor car"},
     {MessageKind::car_target, "CarTarget", 0x400, Addressing::per_car, Sender::gateway, kCarTargetSignals,
      "Target cylinder pressures and ED force request for one car"},
-    {MessageKind::gateway_status, "GatewayStatus", 0x500, Addressing::single, Sender::gateway, kGatewayStatusSignals,
+    {MessageKind::gateway_status, "GatewayStatus", 0x500, Addressing::per_node, Sender::gateway, kGatewayStatusSignals,
      "Control state of the gateway"},
-    {MessageKind::gateway_health, "GatewayHealth", 0x501, Addressing::single, Sender::gateway, kGatewayHealthSignals,
+    {MessageKind::gateway_health, "GatewayHealth", 0x501, Addressing::per_node, Sender::gateway, kGatewayHealthSignals,
      "Faults and counters of the gateway"},
-    {MessageKind::gateway_supervision, "GatewaySupervision", 0x502, Addressing::single, Sender::gateway,
+    {MessageKind::gateway_supervision, "GatewaySupervision", 0x502, Addressing::per_node, Sender::gateway,
      kGatewaySupervisionSignals, "Brake-performance supervision: failed bogies, deceleration error, load plausibility"},
 }};
 

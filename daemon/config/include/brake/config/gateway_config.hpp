@@ -11,6 +11,7 @@
 #include "brake/config/toml_reader.hpp"
 #include "brake/control/train_config.hpp"
 #include "brake/gateway/input_image.hpp"
+#include "brake/gateway/redundancy.hpp"
 
 namespace brake::config {
 
@@ -44,6 +45,7 @@ struct GatewayConfig {
   Realtime realtime;
   Recorder recorder;
   Uds uds;
+  gateway::RedundancyConfig redundancy;  // hot standby (operation.md); off: a single gateway
   std::uint32_t file_crc32 = 0;  // of the file's bytes, as zlib's crc32: which configuration runs (UDS 0x0100)
   gateway::Timeouts timeouts;
   control::Config control = control::paper_test_train();

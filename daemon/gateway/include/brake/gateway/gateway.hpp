@@ -1,8 +1,9 @@
 #pragma once
 // One control period of the gateway as the daemon and brake-sim both run it:
 // frames in (decoded, E2E-checked, timed out), the controller's step, frames
-// out (CarTarget per car, GatewayStatus, GatewayHealth). Pure: no sockets, no
-// clock, no heap after construction.
+// out (CarTarget per car while it is master, GatewayStatus, GatewayHealth,
+// GatewaySupervision of its node). Pure: no sockets, no clock, no heap after
+// construction.
 #include <array>
 #include <cstdint>
 #include <span>
@@ -10,6 +11,7 @@
 #include "brake/control/controller.hpp"
 #include "brake/gateway/health.hpp"
 #include "brake/gateway/input_image.hpp"
+#include "brake/gateway/redundancy.hpp"
 #include "brake/proto/catalogue.hpp"
 #include "brake/proto/frame.hpp"
 
@@ -23,7 +25,7 @@ class Gateway {
   static constexpr std::size_t kMaxOutputFrames = control::kMaxCars + 3;
 
   // Throws std::invalid_argument on an invalid configuration.
-  Gateway(const control::Config& config, const Timeouts& timeouts);
+  Gateway(const control::Config& config, const Timeouts& timeouts, const RedundancyConfig& redundancy = {});
   Gateway(const Gateway&) = delete;
   Gateway& operator=(const Gateway&) = delete;
 
@@ -41,13 +43,26 @@ class Gateway {
   const control::Config& config() const noexcept { return controller_.config(); }
   // GatewayHealth.fault_flags of the last step.
   std::uint16_t fault_flags() const noexcept { return fault_flags_; }
+  const Redundancy& redundancy() const noexcept { return redundancy_; }
 
  private:
+  // What this unit hears of the other gateway: the master's last targets and
+  // counters, and its announced correction, to continue from at a takeover.
+  struct Partner {
+    std::array<double, control::kMaxBogies> target_pressure_pa{};
+    std::array<std::uint8_t, control::kMaxCars> car_target_counters{};
+    std::array<bool, control::kMaxCars> car_target_seen{};
+    double beta_hat_final = 0;
+  };
+  void receive_gateway_frame(const proto::Frame& frame, double now_s) noexcept;
+  void take_over() noexcept;
   proto::Frame status_frame(const control::Status& status, bool offline) noexcept;
 
   control::Controller controller_;
   InputImage inputs_;
   Health health_;
+  Redundancy redundancy_;
+  Partner partner_;
   std::array<std::uint8_t, control::kMaxCars> car_target_counters_{};
   std::uint8_t status_counter_ = 0;
   std::uint8_t health_counter_ = 0;

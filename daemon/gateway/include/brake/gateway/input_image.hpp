@@ -40,6 +40,8 @@ class InputImage {
   // What the last snapshot() returned.
   const control::Inputs& last_snapshot() const noexcept { return inputs_; }
   const RejectionCounts& rejections() const noexcept { return rejections_; }
+  // When the last frame of the train was accepted: whether this unit hears its bus.
+  double last_accepted_s() const noexcept { return last_accepted_s_; }
 
  private:
   struct Sender {
@@ -57,6 +59,7 @@ class InputImage {
   std::array<Sender, control::kMaxCars> ed_{};
   control::Inputs inputs_{};
   RejectionCounts rejections_{};
+  double last_accepted_s_ = -std::numeric_limits<double>::infinity();
 };
 
 }  // namespace brake::gateway

@@ -10,6 +10,7 @@
 #include <span>
 
 #include "brake/plant/train_model.hpp"
+#include "brake/proto/catalogue.hpp"
 #include "brake/proto/e2e.hpp"
 #include "brake/proto/frame.hpp"
 
@@ -40,7 +41,8 @@ class TrainBus {
   std::uint64_t rejected_frames() const noexcept { return rejected_; }
   // Accepted targets above the train's maximum cylinder pressure: a bogie unit clamps them; there should be none.
   std::uint64_t targets_over_limit() const noexcept { return over_limit_; }
-  const GatewayView& gateway() const noexcept { return gateway_; }
+  // Of the gateway that sends the targets (the master, with two on the bus).
+  const GatewayView& gateway() const noexcept { return gateways_[master_node_]; }
   // Every GatewayHealth fault bit and every GatewaySupervision failed bogie seen so far, or-ed.
   std::uint16_t faults_seen() const noexcept { return faults_seen_; }
   std::uint16_t bogies_failed_seen() const noexcept { return bogies_failed_seen_; }
@@ -60,7 +62,8 @@ class TrainBus {
   Targets targets_{};
   std::uint64_t rejected_ = 0;
   std::uint64_t over_limit_ = 0;
-  GatewayView gateway_;
+  std::array<GatewayView, proto::kMaxGatewayNodes> gateways_{};
+  std::size_t master_node_ = 0;
   std::uint16_t faults_seen_ = 0, bogies_failed_seen_ = 0;
   bool rollback_seen_ = false, holding_seen_ = false, holding_now_ = false;
   std::array<proto::Frame, kMaxFrames> frames_{};

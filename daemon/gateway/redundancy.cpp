@@ -1,0 +1,104 @@
+#include "brake/gateway/redundancy.hpp"
+
+#include <algorithm>
+
+namespace brake::gateway {
+
+const char* to_string(Role role) noexcept {
+  switch (role) {
+    case Role::single: return "single";
+    case Role::listening: return "listening";
+    case Role::standby: return "standby";
+    case Role::master: return "master";
+  }
+  return "?";
+}
+
+Redundancy::Redundancy(const RedundancyConfig& config, double period_s) noexcept
+    : config_(config),
+      period_s_(period_s),
+      window_s_(period_s * config.takeover_periods),
+      role_(config.enabled ? Role::listening : Role::single) {}
+
+void Redundancy::foreign(double now_s) noexcept {
+  foreign_s_ = now_s;
+  ++foreign_count_;
+}
+
+void Redundancy::car_target_seen(double now_s) noexcept {
+  car_target_s_ = now_s;
+  if (!config_.enabled) return foreign(now_s);
+  // The partner's claim may follow its first targets by a period (arbitration
+  // puts 0x400 before its supervision); judged in step().
+  if (!partner_claims_master(now_s) && unclaimed_target_s_ == kNever) unclaimed_target_s_ = now_s;
+}
+
+void Redundancy::supervision_seen(std::uint8_t node, Role role, std::uint8_t priority, bool ready,
+                                  double now_s) noexcept {
+  if (!config_.enabled || node == config_.node || node >= kMaxNodes || role == Role::single) return foreign(now_s);
+  partner_s_ = now_s;
+  partner_role_ = role;
+  partner_priority_ = priority;
+  partner_ready_ = ready;
+  if (role == Role::master) {
+    partner_master_s_ = now_s;
+    master_seen_ = true;
+    unclaimed_target_s_ = kNever;
+  }
+}
+
+void Redundancy::partner_offline() noexcept {
+  partner_s_ = partner_master_s_ = car_target_s_ = unclaimed_target_s_ = kNever;
+}
+
+// Priorities are distinct by configuration; should they not be, the lower node wins.
+bool Redundancy::partner_outranks() const noexcept {
+  return partner_priority_ > config_.priority || (partner_priority_ == config_.priority && config_.node != 0);
+}
+
+Role Redundancy::step(double now_s, bool ready) noexcept {
+  took_over_ = false;
+  if (!started_) {
+    started_ = true;
+    listen_until_s_ = now_s + config_.listen_s;
+    last_step_s_ = now_s;
+  }
+  const bool was_absent = now_s - last_step_s_ > window_s_;
+  last_step_s_ = now_s;
+  if (unclaimed_target_s_ != kNever && now_s - unclaimed_target_s_ > 2 * period_s_) {
+    foreign(now_s);
+    unclaimed_target_s_ = kNever;
+  }
+  foreign_active_ = now_s - foreign_s_ <= kForeignLatchS;
+  if (!config_.enabled) return role_;
+  if (!ready) ready_since_s_ = kNever;
+  else if (ready_since_s_ == kNever) ready_since_s_ = now_s;
+
+  switch (role_) {
+    case Role::single: break;
+    case Role::listening:
+      if (master_heard(now_s)) role_ = Role::standby;
+      else if (now_s >= listen_until_s_)
+        role_ = (partner_heard(now_s) && partner_outranks()) || !ready ? Role::standby : Role::master;
+      break;
+    case Role::standby: {
+      // A partner of higher priority that is still listening, or a ready
+      // standby, becomes master itself; it gets two takeover times from when
+      // the master fell silent or this unit became ready.
+      const double waited_s = std::min(master_silent_s(now_s), now_s - ready_since_s_);
+      const bool partner_will = partner_heard(now_s) && partner_outranks() &&
+                                (partner_role_ == Role::listening || (partner_ready_ && waited_s <= 2 * window_s_));
+      if (!master_heard(now_s) && ready && !partner_will) {
+        role_ = Role::master;
+        took_over_ = master_seen_;
+      }
+      break;
+    }
+    case Role::master:
+      if (partner_claims_master(now_s) && (partner_outranks() || was_absent)) role_ = Role::standby;
+      break;
+  }
+  return role_;
+}
+
+}  // namespace brake::gateway

@@ -1,0 +1,260 @@
+// Hot standby on vcan (run through tests/vm/run-in-vm): two brake-gatewayd on
+// one bus with brake-plant. Takeover after SIGKILL, bumpless; a frozen master
+// that resumes yields; started together, exactly one master. Periods are
+// counted on the bus in the standby's own status frames, so that TCG's slow
+// clock does not decide the figures.
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "system_fixture.hpp"
+
+using namespace brake::test;
+using namespace std::chrono_literals;
+
+namespace {
+
+constexpr std::uint32_t kStatusA = 0x500, kStatusB = 0x508, kSupervisionA = 0x502, kSupervisionB = 0x50A;
+
+// The shipped configuration as one of the two units.
+std::string unit_config(int node, int priority) {
+  std::ifstream in(kConfig);
+  std::stringstream text;
+  text << in.rdbuf();
+  auto s = std::regex_replace(text.str(), std::regex("\n\\[redundancy\\][^\n]*\nenabled = false"),
+                              "\n[redundancy]\nenabled = true");
+  s = std::regex_replace(s, std::regex("\nnode = 0"), "\nnode = " + std::to_string(node));
+  s = std::regex_replace(s, std::regex("\npriority = 1 "), "\npriority = " + std::to_string(priority) + " ");
+  const auto file = tmp("redundancy-node" + std::to_string(node) + ".toml");
+  std::ofstream(file) << s;
+  return file;
+}
+
+Process unit(int node, int priority, const std::string& name) {
+  return Process({BRAKE_GATEWAYD, "--config", unit_config(node, priority), "--interface", kIface, "--mode", "decel"},
+                 tmp(name));
+}
+
+bp::GatewayRole role_of(const bp::Frame& f) {
+  const auto d = decode(f);
+  return d ? static_cast<bp::GatewayRole>(d->values[bp::gateway_supervision::role]) : bp::GatewayRole::single;
+}
+
+// The takeover after `after_s`, from the bus (CarTarget.node says who sent
+// it): the master's last targets and the other node's first.
+struct Takeover {
+  double last_master_s = -1, first_standby_s = -1;
+  std::size_t standby_periods = 0;  // the standby's status frames between the two
+  std::array<double, bp::kMaxBogies> last{}, first{};
+};
+
+Takeover takeover_after(const std::vector<Seen>& frames, double after_s, int master = 0) {
+  const double standby = 1 - master;
+  const auto standby_status = master == 0 ? kStatusB : kStatusA;
+  Takeover t;
+  auto put = [](std::array<double, bp::kMaxBogies>& into, const bp::Decoded& d) {
+    into[bp::bogie_instance(d.instance, 0)] = d.values[bp::car_target::bogie1_target_pressure];
+    into[bp::bogie_instance(d.instance, 1)] = d.values[bp::car_target::bogie2_target_pressure];
+  };
+  for (const auto& s : frames) {
+    const auto d = decode(s.frame);
+    if (!d || d->message->kind != bp::MessageKind::car_target || s.time_s < after_s - 1.0) continue;
+    if (d->values[bp::car_target::node] == master && t.first_standby_s < 0) {
+      t.last_master_s = s.time_s;
+      put(t.last, *d);
+    } else if (d->values[bp::car_target::node] == standby && s.time_s > after_s - 0.1 &&
+               (t.first_standby_s < 0 || s.time_s < t.first_standby_s + 0.005)) {
+      if (t.first_standby_s < 0) t.first_standby_s = s.time_s;
+      put(t.first, *d);
+    }
+  }
+  for (const auto& s : frames)
+    t.standby_periods += s.frame.id == standby_status && s.time_s > t.last_master_s && s.time_s < t.first_standby_s;
+  return t;
+}
+
+// Periods in which CarTarget for a car came from both units, from `from_s`
+// on (CarTarget.node says which): two masters show as the sender of a car's
+// targets switching back and forth within a period, a takeover as one switch
+// after a gap of the takeover time.
+std::size_t two_master_periods(const std::vector<Seen>& frames, double from_s) {
+  std::map<std::uint32_t, std::pair<double, double>> last;  // car's ID -> its last sender's node, time
+  std::size_t doubled = 0;
+  for (const auto& s : frames) {
+    const auto d = decode(s.frame);
+    if (!d || d->message->kind != bp::MessageKind::car_target || s.time_s < from_s) continue;
+    const double node = d->values[bp::car_target::node];
+    if (const auto it = last.find(s.frame.id);
+        it != last.end() && it->second.first != node && s.time_s - it->second.second < 0.015)
+      ++doubled;
+    last[s.frame.id] = {node, s.time_s};
+  }
+  return doubled;
+}
+
+// The node whose last supervision on the bus claimed master; -1 for none.
+int current_master(const BusRecorder& bus) {
+  int master = -1;
+  for (const auto& s : bus.frames())
+    if ((s.frame.id == kSupervisionA || s.frame.id == kSupervisionB) && role_of(s.frame) == bp::GatewayRole::master)
+      master = s.frame.id == kSupervisionA ? 0 : 1;
+  return master;
+}
+
+// Both units, then brake-plant braking from 60 km/h. The bus is judged from
+// `braking_from` on: a new process under TCG may miss two periods before it
+// runs smoothly, and the other unit then takes over for a period.
+struct BrakingPair {
+  BusRecorder bus;
+  Process a, b, train;
+  double braking_from = 0;
+  explicit BrakingPair(const std::string& name)
+      : a(unit(0, 2, "gatewayd-" + name + "-a")),
+        b(unit(1, 1, "gatewayd-" + name + "-b")),
+        train((std::this_thread::sleep_for(500ms), realtime_plant(short_scenario(), "plant-" + name))) {
+    std::this_thread::sleep_for(1s);
+    braking_from = bus.frames().back().time_s;
+  }
+};
+
+class Redundancy : public System {};
+
+}  // namespace
+
+TEST_F(Redundancy, TheMasterKilledMidBrakeIsReplacedWithinTheTakeoverTimeBumplessly) {
+  BrakingPair pair("kill");
+  auto& bus = pair.bus;
+  auto &a = pair.a, &b = pair.b, &train = pair.train;
+  std::this_thread::sleep_for(2s);
+  // The master: node 0 of the higher priority, unless TCG stalled it past the
+  // takeover time once (it then yielded to node 1, as it should).
+  const int master = current_master(bus);
+  ASSERT_GE(master, 0) << a.err() << b.err();
+  auto& killed = master == 0 ? a : b;
+  auto& standby = master == 0 ? b : a;
+  const auto killed_at = bus.frames().back().time_s;
+  killed.signal(SIGKILL);
+  killed.wait(2s);
+  ASSERT_EQ(train.wait(), 0) << train.err();
+  standby.signal(SIGTERM);
+  EXPECT_EQ(standby.wait(5s), 0) << standby.err();
+  const auto frames = bus.frames();
+
+  EXPECT_EQ(two_master_periods(frames, pair.braking_from), 0u);
+  const auto t = takeover_after(frames, killed_at, master);
+  std::cout << "takeover from node " << master << ": the master's last CarTarget at " << t.last_master_s
+            << ", the standby's first " << (t.first_standby_s - t.last_master_s) * 1e3 << " ms later, "
+            << t.standby_periods << " standby periods between\n" << standby.err();
+  ASSERT_GT(t.first_standby_s, 0) << "the standby never took over";
+  EXPECT_LE(t.standby_periods, 3u) << "the takeover time (2 periods) plus one of doubt";
+  EXPECT_NE(standby.err().find("hot standby: node " + std::to_string(1 - master) + " took over as master"),
+            std::string::npos) << standby.err();
+  // Bumpless: no target moved by more than the rate limit (600 kPa/s: 6 kPa a period) per period of the gap.
+  const double per_period_pa = 600e3 * 0.010;
+  for (std::size_t i = 0; i < 4; ++i)
+    EXPECT_LE(std::abs(t.first[i] - t.last[i]), per_period_pa * static_cast<double>(t.standby_periods + 1) + 1000)
+        << "bogie " << i + 1;
+  // The bogie units accepted the standby's first frames (the alive counter went on) and barely noticed.
+  std::map<std::uint32_t, int> backup;
+  for (const auto& s : frames)
+    if (const auto d = decode(s.frame); d && d->message->kind == bp::MessageKind::bogie_feedback && s.time_s > killed_at)
+      backup[s.frame.id] += d->values[bp::bogie_feedback::backup_active] != 0;
+  for (const auto& [id, periods] : backup) EXPECT_LE(periods, 1) << std::hex << id;
+  // The stop, as without the failure.
+  Process sim({BRAKE_SIM, "--scenario", short_scenario(), "--mode", "decel", "--json"}, tmp("sim-redundancy"));
+  ASSERT_EQ(sim.wait(), 0) << sim.err();
+  const auto can = last_json_line(train.out()), lockstep = last_json_line(sim.out());
+  std::cout << "CAN:      " << can.dump() << "\nlockstep: " << lockstep.dump() << "\n";
+  EXPECT_TRUE(can["stopped"].get<bool>());
+  EXPECT_NEAR(can["stop_distance_m"].get<double>(), lockstep["stop_distance_m"].get<double>(),
+              0.02 * lockstep["stop_distance_m"].get<double>());
+  EXPECT_LE(std::abs(can["avg_decel_diff"].get<double>()), 0.1);
+  EXPECT_LE(std::abs(can["max_inst_decel_diff"].get<double>()),
+            std::abs(lockstep["max_inst_decel_diff"].get<double>()) + 0.05);
+}
+
+TEST_F(Redundancy, AMasterFrozenForASecondYieldsWhenItResumesAndNoPeriodHasTwoMasters) {
+  BrakingPair pair("frozen");
+  auto& bus = pair.bus;
+  auto &a = pair.a, &b = pair.b, &train = pair.train;
+  std::this_thread::sleep_for(1s);
+  const int master = current_master(bus);  // node 0, unless TCG stalled it once (see the test above)
+  ASSERT_GE(master, 0) << a.err() << b.err();
+  auto& frozen = master == 0 ? a : b;
+  auto& standby = master == 0 ? b : a;
+  const auto frozen_at = bus.frames().back().time_s;
+  frozen.signal(SIGSTOP);
+  std::this_thread::sleep_for(1s);
+  frozen.signal(SIGCONT);
+  const auto resumed_at = bus.frames().back().time_s;
+  std::this_thread::sleep_for(1s);
+  ASSERT_EQ(train.wait(), 0) << train.err();
+  const auto stopping_at = bus.frames().back().time_s;
+  // The resumed one first: a master stopped on purpose hands over to the standby.
+  frozen.signal(SIGTERM);
+  EXPECT_EQ(frozen.wait(5s), 0) << frozen.err();
+  standby.signal(SIGTERM);
+  EXPECT_EQ(standby.wait(5s), 0) << standby.err();
+  const auto frames = bus.frames();
+  std::cout << "frozen:\n" << frozen.err() << "standby:\n" << standby.err();
+  EXPECT_GT(takeover_after(frames, frozen_at, master).first_standby_s, 0) << "the standby took over";
+  // After the resume the frozen one says standby; it claimed master in none of its frames.
+  const auto frozen_supervision = master == 0 ? kSupervisionA : kSupervisionB;
+  std::size_t master_after = 0, supervision_after = 0;
+  for (const auto& s : frames) {
+    if (s.frame.id != frozen_supervision || s.time_s < resumed_at || s.time_s > stopping_at) continue;
+    ++supervision_after;
+    master_after += role_of(s.frame) == bp::GatewayRole::master;
+  }
+  EXPECT_GT(supervision_after, 10u);
+  EXPECT_EQ(master_after, 0u) << frozen.err();
+  EXPECT_NE(frozen.err().find("yields to the other master"), std::string::npos) << frozen.err();
+  EXPECT_EQ(two_master_periods(frames, pair.braking_from), 0u) << "never two masters, also not at the resume";
+}
+
+TEST_F(Redundancy, StartedTogetherTenTimesExactlyOneBecomesMaster) {
+  auto train = realtime_plant(BRAKE_SOURCE_DIR "/plant/scenarios/friction-0.5.toml", "plant-together");
+  std::this_thread::sleep_for(500ms);
+  for (int run = 0; run < 10; ++run) {
+    BusRecorder bus({bs::Filter::standard(kSupervisionA, 0x7F7)});
+    auto a = unit(0, 2, "gatewayd-together-a");
+    auto b = unit(1, 1, "gatewayd-together-b");
+    std::this_thread::sleep_for(1500ms);
+    const auto stop_at = bus.frames().back().time_s;  // after it, the one left takes over, as it should
+    a.signal(SIGTERM);
+    b.signal(SIGTERM);
+    EXPECT_EQ(a.wait(5s), 0) << a.err();
+    EXPECT_EQ(b.wait(5s), 0) << b.err();
+    // Per node: its frames before its first claim to be master; the role of
+    // each node's latest frame, and how often both latest said master.
+    std::map<std::uint32_t, std::size_t> before_master;
+    std::map<std::uint32_t, bp::GatewayRole> latest;
+    std::map<std::uint32_t, std::size_t> claims_against;  // a node's claims while the other's latest claimed too
+    std::uint32_t first_master = 0;
+    for (const auto& s : bus.frames()) {
+      if (s.time_s > stop_at) break;
+      const auto role = role_of(s.frame);
+      if (role == bp::GatewayRole::master && !first_master) first_master = s.frame.id;
+      if (!first_master) ++before_master[s.frame.id];
+      latest[s.frame.id] = role;
+      const auto other = s.frame.id == kSupervisionA ? kSupervisionB : kSupervisionA;
+      claims_against[s.frame.id] += role == bp::GatewayRole::master && latest[other] == bp::GatewayRole::master;
+    }
+    const auto masters = std::count_if(latest.begin(), latest.end(),
+                                       [](const auto& l) { return l.second == bp::GatewayRole::master; });
+    EXPECT_EQ(masters, 1) << "run " << run;
+    // The first master within its listen time (10 periods) plus two, in its own frames.
+    ASSERT_NE(first_master, 0u) << "run " << run;
+    EXPECT_LE(before_master[first_master], 12u) << "run " << run << std::hex << " 0x" << first_master;
+    // Two claims resolve within a period of the one that yields: its claim,
+    // and at most one more sent before the other's claim reached it. (Under
+    // TCG a new process can stall past the takeover time, and the other unit
+    // then claims for that period.)
+    for (const auto& [id, role] : latest) {
+      if (role == bp::GatewayRole::master) continue;
+      EXPECT_LE(claims_against[id], 2u) << "run " << run << std::hex << " 0x" << id;
+    }
+  }
+  train.signal(SIGTERM);
+  train.wait(5s);
+}
