@@ -264,7 +264,7 @@ struct TwoGateways {
   std::array<double, bp::kMaxBogies> last_a_targets{}, first_b_targets{};
 
   void run() {
-    static constexpr long kSteps = std::lround(kPeriod / bpl::TrainModel::kStep);
+    const long kSteps = std::lround(kPeriod / bpl::TrainModel::kStep);
     for (long step = 0; !train.model.finished() && train.model.time_s() < 120; ++step) {
       const double now = train.model.time_s();
       const long in_period = step % kSteps;
