@@ -159,7 +159,7 @@ GatewayConfig parse_gateway_config(std::string_view toml_text, const std::string
 
   auto& red = g.redundancy;
   red.enabled = r.boolean("redundancy.enabled", red.enabled);
-  red.node = static_cast<std::uint8_t>(r.integer("redundancy.node", red.node, 0, gateway::kMaxNodes - 1));
+  red.node = static_cast<std::uint8_t>(r.integer("redundancy.node", red.node, 0, static_cast<std::int64_t>(proto::kMaxGatewayNodes) - 1));
   red.priority = static_cast<std::uint8_t>(r.integer("redundancy.priority", red.priority, 1, 15));
   red.takeover_periods = static_cast<unsigned>(r.integer("redundancy.takeover_periods", red.takeover_periods, 1, 50));
   red.listen_s = static_cast<double>(r.integer("redundancy.listen_ms", std::lround(red.listen_s * 1e3), 10, 10000)) * 1e-3;

@@ -35,7 +35,7 @@ void Redundancy::car_target_seen(double now_s) noexcept {
 
 void Redundancy::supervision_seen(std::uint8_t node, Role role, std::uint8_t priority, bool ready,
                                   double now_s) noexcept {
-  if (!config_.enabled || node == config_.node || node >= kMaxNodes || role == Role::single) return foreign(now_s);
+  if (!config_.enabled || node == config_.node || node >= proto::kMaxGatewayNodes || role == Role::single) return foreign(now_s);
   partner_s_ = now_s;
   partner_role_ = role;
   partner_priority_ = priority;

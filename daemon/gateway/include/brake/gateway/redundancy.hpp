@@ -31,8 +31,6 @@ struct RedundancyConfig {
   double listen_s = 0.1;      // at start-up, before a unit may become master
 };
 
-inline constexpr std::uint8_t kMaxNodes = 2;
-
 class Redundancy {
  public:
   // The listen time starts with the first step().
