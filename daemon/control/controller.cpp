@@ -437,12 +437,15 @@ void Controller::blend(const Inputs& in, double target_force, const Masses& m, d
   }
 }
 
-void Controller::adopt(double beta_hat_final_mps2, const std::array<double, kMaxBogies>& target_pressure_pa) noexcept {
+void Controller::adopt_correction(double beta_hat_final_mps2) noexcept {
   if (config_.control.mode == Mode::decel)
     beta_final_ = applied_beta_ =
         std::clamp(beta_hat_final_mps2, -config_.control.beta_limit_mps2, config_.control.beta_limit_mps2);
-  for (std::size_t b = 0; b < config_.train.bogie_count(); ++b)
-    out_.target_pressure_pa[b] = std::clamp(target_pressure_pa[b], 0.0, config_.train.max_cylinder_pressure_pa);
+}
+
+void Controller::follow(std::size_t bogie, double target_pressure_pa) noexcept {
+  if (bogie < config_.train.bogie_count() && std::isfinite(target_pressure_pa))
+    out_.target_pressure_pa[bogie] = std::clamp(target_pressure_pa, 0.0, config_.train.max_cylinder_pressure_pa);
 }
 
 const Outputs& Controller::step(const Inputs& in) noexcept {

@@ -69,11 +69,22 @@ void Gateway::receive_gateway_frame(const proto::Frame& frame, double now_s) noe
   }
 }
 
+// The bogies follow the master's targets, not this unit's own.
+void Gateway::follow_master() noexcept {
+  for (std::size_t c = 0; c < control::kMaxCars; ++c)
+    if (partner_.car_target_seen[c])
+      for (std::size_t side = 0; side < 2; ++side) {
+        const auto b = bp::bogie_instance(c, side);
+        controller_.follow(b, partner_.target_pressure_pa[b]);
+      }
+}
+
 // Bumpless: the master's last targets are where the rate limit starts from, its
 // correction is where the estimator's output continues, and each car's alive
 // counter goes on from the master's, so the bogie units accept the first frame.
 void Gateway::take_over() noexcept {
-  controller_.adopt(partner_.beta_hat_final, partner_.target_pressure_pa);
+  controller_.adopt_correction(partner_.beta_hat_final);
+  follow_master();
   for (std::size_t c = 0; c < control::kMaxCars; ++c)
     if (partner_.car_target_seen[c])
       car_target_counters_[c] = static_cast<std::uint8_t>((partner_.car_target_counters[c] + 1) % bp::kCounterModulo);
@@ -100,6 +111,7 @@ std::span<const proto::Frame> Gateway::step(double now_s) noexcept {
   const bool ready = hears_train && !(fault_flags_ & (bp::fault_interface_down | bp::fault_bus_off));
   redundancy_.step(now_s, ready);
   if (redundancy_.took_over()) take_over();
+  else if (redundancy_.role() == Role::standby) follow_master();
 
   const auto& out = controller_.step(inputs_.snapshot(now_s));
   const auto& train = controller_.config().train;

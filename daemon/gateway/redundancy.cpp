@@ -40,6 +40,8 @@ void Redundancy::supervision_seen(std::uint8_t node, Role role, std::uint8_t pri
   partner_role_ = role;
   partner_priority_ = priority;
   partner_ready_ = ready;
+  if (ready) partner_unready_since_s_ = kNever;
+  else if (partner_unready_since_s_ == kNever) partner_unready_since_s_ = now_s;
   if (role == Role::master) {
     partner_master_s_ = now_s;
     master_seen_ = true;
@@ -48,7 +50,7 @@ void Redundancy::supervision_seen(std::uint8_t node, Role role, std::uint8_t pri
 }
 
 void Redundancy::partner_offline() noexcept {
-  partner_s_ = partner_master_s_ = car_target_s_ = unclaimed_target_s_ = kNever;
+  partner_s_ = partner_master_s_ = car_target_s_ = unclaimed_target_s_ = partner_unready_since_s_ = kNever;
 }
 
 // Priorities are distinct by configuration; should they not be, the lower node wins.
@@ -71,8 +73,13 @@ Role Redundancy::step(double now_s, bool ready) noexcept {
   }
   foreign_active_ = now_s - foreign_s_ <= kForeignLatchS;
   if (!config_.enabled) return role_;
-  if (!ready) ready_since_s_ = kNever;
-  else if (ready_since_s_ == kNever) ready_since_s_ = now_s;
+  if (ready) {
+    if (ready_since_s_ == kNever) ready_since_s_ = now_s;
+    unready_since_s_ = kNever;
+  } else {
+    if (unready_since_s_ == kNever) unready_since_s_ = now_s;
+    ready_since_s_ = kNever;
+  }
 
   switch (role_) {
     case Role::single: break;
@@ -82,20 +89,35 @@ Role Redundancy::step(double now_s, bool ready) noexcept {
         role_ = (partner_heard(now_s) && partner_outranks()) || !ready ? Role::standby : Role::master;
       break;
     case Role::standby: {
+      // Ready again after its own inputs or bus were gone (a bus down and
+      // up), it first listens for a takeover time: a live master is heard
+      // within it, a silence from before is not a master's failure.
+      const bool settled = ready && lasted(ready_since_s_, now_s);
+      // A master that still sends but says it lost its own inputs hands over.
+      const bool master_failing = partner_claims_master(now_s) && lasted(partner_unready_since_s_, now_s);
       // A partner of higher priority that is still listening, or a ready
-      // standby, becomes master itself; it gets two takeover times from when
-      // the master fell silent or this unit became ready.
+      // standby, becomes master itself (after settling, too); it gets three
+      // takeover times from when the master fell silent or this unit became ready.
       const double waited_s = std::min(master_silent_s(now_s), now_s - ready_since_s_);
       const bool partner_will = partner_heard(now_s) && partner_outranks() &&
-                                (partner_role_ == Role::listening || (partner_ready_ && waited_s <= 2 * window_s_));
-      if (!master_heard(now_s) && ready && !partner_will) {
+                                (partner_role_ == Role::listening || (partner_ready_ && waited_s <= 3 * window_s_));
+      if ((!master_heard(now_s) || master_failing) && settled && !partner_will) {
         role_ = Role::master;
         took_over_ = master_seen_;
       }
       break;
     }
     case Role::master:
-      if (partner_claims_master(now_s) && (partner_outranks() || was_absent)) role_ = Role::standby;
+      // Frozen, or without its inputs or bus, for a takeover time: the partner
+      // may rightly have taken over, and its claim wins whatever the
+      // priorities. Forgotten once this unit has been ready again for longer
+      // than the partner's claim takes to arrive.
+      if (was_absent || lasted(unready_since_s_, now_s)) displaced_ = true;
+      else if (ready && now_s - ready_since_s_ > 2 * window_s_) displaced_ = false;
+      if (partner_claims_master(now_s) && (partner_outranks() || displaced_)) {
+        role_ = Role::standby;
+        displaced_ = false;
+      }
       break;
   }
   return role_;

@@ -25,6 +25,9 @@ struct Train {
   bpl::TrainModel model{config.train, scenario};
   bpl::TrainBus bus{config.train, scenario};
 
+  Train() = default;
+  Train(bpl::Scenario s, bc::Mode mode) : scenario(std::move(s)) { config.control.mode = mode; }
+
   void send_to(bg::Gateway& gateway, double now, bool braking = true) {
     for (const auto& f : bus.frames(model, braking)) gateway.receive(f, now);
   }
@@ -254,10 +257,14 @@ TEST(TrainBus, BogieUnitsGoToBackupWhenTargetsAreOlderThan25ms) {
 namespace {
 
 struct TwoGateways {
+  TwoGateways() = default;
+  TwoGateways(bpl::Scenario s, bc::Mode mode) : train(std::move(s), mode) {}
   Train train;
   bg::Gateway a{train.config, {}, {true, 0, 2, 2, 0.1}};
   bg::Gateway b{train.config, {}, {true, 1, 1, 2, 0.1}};
   double a_dies_s = 1e9;
+  double b_deaf_from_s = -1, b_deaf_until_s = -1;  // b's bus down: it hears and sends nothing
+  std::uint16_t b_failed_bogies = 0;               // every bogie b's supervision ever failed
   // Per period: who sent CarTarget; and at the takeover the targets either side of it.
   int periods_both = 0, periods_none = 0, periods_backup = 0;
   double last_a_target_s = -1, first_b_target_s = -1;
@@ -269,15 +276,16 @@ struct TwoGateways {
       const double now = train.model.time_s();
       const long in_period = step % kSteps;
       const bool a_alive = now < a_dies_s;
+      const bool b_on_bus = now < b_deaf_from_s || now >= b_deaf_until_s;
       if (in_period == 0) {
         for (const auto& f : train.bus.frames(train.model, true)) {
           if (a_alive) a.receive(f, now);
-          b.receive(f, now);
+          if (b_on_bus) b.receive(f, now);
         }
         if (a_alive) {
           bool sent = false;
           for (const auto& f : a.step(now)) {
-            b.receive(f, now);
+            if (b_on_bus) b.receive(f, now);
             train.bus.receive(f, now);
             if (const auto d = decode(f); d.message->kind == bp::MessageKind::car_target) {
               sent = true;
@@ -293,7 +301,9 @@ struct TwoGateways {
       }
       if (in_period == 3) {
         bool b_sent = false;
-        for (const auto& f : b.step(now)) {
+        const auto b_frames = b.step(now);
+        b_failed_bogies |= b.outputs().status.failed_bogies;
+        for (const auto& f : b_on_bus ? b_frames : std::span<const bp::Frame>{}) {
           if (a_alive) a.receive(f, now);
           train.bus.receive(f, now);
           if (const auto d = decode(f); d.message->kind == bp::MessageKind::car_target) {
@@ -333,6 +343,7 @@ TEST(HotStandby, OneMasterWhileBothRunAndTheStandbyTakesOverBumplesslyWhenItDies
   EXPECT_EQ(both.b.redundancy().role(), bg::Role::standby);
   EXPECT_EQ(both.a.redundancy().role(), bg::Role::master) << "the higher priority";
   EXPECT_LT(both.first_b_target_s, 0) << "the standby never sent a target";
+  EXPECT_EQ(both.b_failed_bogies, 0) << "it judges the bogies by the targets they follow, the master's";
   ASSERT_TRUE(both.train.model.finished());
 
   TwoGateways killed;
@@ -355,4 +366,24 @@ TEST(HotStandby, OneMasterWhileBothRunAndTheStandbyTakesOverBumplesslyWhenItDies
   // And the stop is the stop without the failure.
   EXPECT_NEAR(killed.train.model.stop_position_m(), both.train.model.stop_position_m(),
               0.01 * both.train.model.stop_position_m());
+}
+
+TEST(HotStandby, AStandbyWhoseBusWasDownForASecondMidBrakeStaysStandbyAndFailsNoBogie) {
+  // Decel mode on friction 0.5: the correction is large, and the standby's
+  // own restarts from nominal after the gap.
+  bpl::Scenario friction;
+  friction.friction_preset = false;
+  friction.friction_at_zero = 0.5;
+  TwoGateways down(friction, bc::Mode::decel);
+  down.b_deaf_from_s = 6.0;
+  down.b_deaf_until_s = 7.0;
+  down.run();
+  ASSERT_TRUE(down.train.model.finished());
+  EXPECT_LT(down.first_b_target_s, 0) << "it never took over";
+  EXPECT_EQ(down.b.redundancy().role(), bg::Role::standby);
+  EXPECT_EQ(down.periods_backup, 0);
+  // Its own controller ran on stale inputs for the gap (degraded to nominal),
+  // yet the bogies followed the master's targets all along.
+  EXPECT_EQ(down.b_failed_bogies, 0);
+  EXPECT_FALSE(down.b.outputs().status.faults.bogie_fault);
 }

@@ -130,14 +130,71 @@ TEST(Redundancy, AStandbyWithStaleInputsNeverTakesOver) {
   Bench b(unit(1, 1));
   for (int i = 0; i < 20; ++i) b.period(Role::master, 2);
   for (int i = 0; i < 100; ++i) EXPECT_EQ(b.quiet(false), Role::standby) << i;
-  // Inputs back, the master still gone: now it does.
+  // Inputs back, the master still gone: it listens for the takeover time
+  // (2 periods) before it does, so that a live master would be heard first.
+  EXPECT_EQ(b.quiet(true), Role::standby);
+  EXPECT_EQ(b.quiet(true), Role::standby);
   EXPECT_EQ(b.quiet(true), Role::master);
+}
+
+TEST(Redundancy, AStandbyWhoseBusWasDownAndUpStaysStandbyWhenTheTrainIsHeardBeforeTheMaster) {
+  Bench b(unit(1, 1));
+  for (int i = 0; i < 20; ++i) b.period(Role::master, 2);
+  // Its bus down for half a second: nothing heard, not ready.
+  for (int i = 0; i < 50; ++i) EXPECT_EQ(b.quiet(false), Role::standby) << i;
+  // Up: the train's frames reach it a period before the master's.
+  EXPECT_EQ(b.quiet(true), Role::standby) << "the master's silence is from before";
+  for (int i = 0; i < 20; ++i) EXPECT_EQ(b.period(Role::master, 2), Role::standby) << i;
+  EXPECT_FALSE(b.unit.foreign_master());
+}
+
+TEST(Redundancy, AMasterThatLostItsInputsHandsOverToAReadyStandby) {
+  // The standby: the master still sends, but says it is not ready.
+  Bench standby(unit(1, 1));
+  for (int i = 0; i < 20; ++i) standby.period(Role::master, 2);
+  EXPECT_EQ(standby.period(Role::master, 2, true, false, false), Role::standby) << "one period is doubt";
+  EXPECT_EQ(standby.period(Role::master, 2, true, false, false), Role::standby);
+  EXPECT_EQ(standby.period(Role::master, 2, true, false, false), Role::master);
+  EXPECT_TRUE(standby.unit.took_over());
+  // Not when it is not ready itself.
+  Bench stale(unit(1, 1));
+  for (int i = 0; i < 20; ++i) stale.period(Role::master, 2);
+  for (int i = 0; i < 20; ++i) EXPECT_EQ(stale.period(Role::master, 2, false, false, false), Role::standby) << i;
+
+  // The master of higher priority, without its inputs for the takeover time, yields to the claim.
+  Bench master(unit(0, 2));
+  while (master.quiet() != Role::master) {
+  }
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(master.period(Role::standby, 1, false), Role::master) << "no one else is";
+  EXPECT_EQ(master.period(Role::master, 1, false), Role::standby);
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(master.period(Role::master, 1), Role::standby) << i;
+}
+
+TEST(Redundancy, AMasterWhoseBusWasDownYieldsToTheMasterThatTookOverWhatEverItsPriority) {
+  Bench b(unit(0, 9));
+  while (b.quiet() != Role::master) {
+  }
+  for (int i = 0; i < 50; ++i) EXPECT_EQ(b.quiet(false), Role::master) << "alone on its bus: nothing to yield to";
+  // Up again: the train first, the partner's claim two periods later.
+  b.quiet(true);
+  b.quiet(true);
+  EXPECT_EQ(b.period(Role::master, 1), Role::standby);
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(b.period(Role::master, 1), Role::standby) << i;
+  // A master ready again for long enough is no longer displaced: the priority rule holds again.
+  Bench c(unit(0, 9));
+  while (c.quiet() != Role::master) {
+  }
+  for (int i = 0; i < 5; ++i) c.quiet(false);
+  for (int i = 0; i < 10; ++i) c.quiet(true);
+  EXPECT_EQ(c.period(Role::master, 1), Role::master);
 }
 
 TEST(Redundancy, AUnitWithStaleInputsAtStartUpWaitsAsStandby) {
   Bench b(unit(0, 2));
   for (int i = 0; i < 30; ++i) b.quiet(false);
   EXPECT_EQ(b.unit.role(), Role::standby);
+  EXPECT_EQ(b.quiet(true), Role::standby);
+  EXPECT_EQ(b.quiet(true), Role::standby);
   EXPECT_EQ(b.quiet(true), Role::master);
 }
 
@@ -185,12 +242,12 @@ TEST(Redundancy, OfTwoReadyStandbysTheHigherPriorityOneBecomesMaster) {
   // Now both hear the train; the partner of priority 4 goes first.
   for (int i = 0; i < 2; ++i) EXPECT_EQ(low.period(Role::standby, 4), Role::standby) << i;
   EXPECT_EQ(low.period(Role::master, 4), Role::standby);
-  // A ready partner that does not go after all: after two takeover times this one does.
+  // A ready partner that does not go after all: after three takeover times this one does.
   Bench wait(unit(1, 1));
   for (int i = 0; i < 15; ++i) wait.quiet(false);
   int periods = 0;
   while (wait.period(Role::standby, 4) == Role::standby && periods < 100) ++periods;
-  EXPECT_NEAR(periods, 4, 1);
+  EXPECT_NEAR(periods, 6, 1);
 }
 
 TEST(Redundancy, CarTargetsThatNoPartnerClaimsAreAForeignMaster) {

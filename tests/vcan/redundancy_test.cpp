@@ -1,6 +1,7 @@
 // Hot standby on vcan (run through tests/vm/run-in-vm): two brake-gatewayd on
 // one bus with brake-plant. Takeover after SIGKILL, bumpless; a frozen master
-// that resumes yields; started together, exactly one master. Periods are
+// that resumes yields; started together, exactly one master; a standby whose
+// own bus goes down and up stays standby. Periods are
 // counted on the bus in the standby's own status frames, so that TCG's slow
 // clock does not decide the figures.
 #include <fstream>
@@ -30,8 +31,8 @@ std::string unit_config(int node, int priority) {
   return file;
 }
 
-Process unit(int node, int priority, const std::string& name) {
-  return Process({BRAKE_GATEWAYD, "--config", unit_config(node, priority), "--interface", kIface, "--mode", "decel"},
+Process unit(int node, int priority, const std::string& name, const std::string& iface = kIface) {
+  return Process({BRAKE_GATEWAYD, "--config", unit_config(node, priority), "--interface", iface, "--mode", "decel"},
                  tmp(name));
 }
 
@@ -257,4 +258,60 @@ TEST_F(Redundancy, StartedTogetherTenTimesExactlyOneBecomesMaster) {
   }
   train.signal(SIGTERM);
   train.wait(5s);
+}
+
+// The standby on a second vcan joined to the bus by the kernel's CAN gateway
+// (cangw, both ways; -e: vcan delivers a routed frame to its own sockets only
+// as an echo), so that its own interface goes down and up while the master,
+// the train and the recorder stay on theirs.
+TEST_F(Redundancy, AStandbyWhoseBusGoesDownAndUpNeverTakesOverAndReturnsAsStandby) {
+  run("cangw -A -s vcan0 -d vcan1 -e && cangw -A -s vcan1 -d vcan0 -e");
+  BusRecorder bus;
+  auto a = unit(0, 2, "gatewayd-busdown-a");
+  auto b = unit(1, 1, "gatewayd-busdown-b", "vcan1");
+  std::this_thread::sleep_for(500ms);
+  auto train = realtime_plant(short_scenario(), "plant-busdown");
+  std::this_thread::sleep_for(1500ms);
+  ASSERT_EQ(current_master(bus), 0) << a.err() << b.err();
+  const auto braking_from = bus.frames().back().time_s;
+  run("ip link set vcan1 down");
+  std::this_thread::sleep_for(1s);
+  const auto up_at = bus.frames().back().time_s;
+  run("ip link set vcan1 up");
+  std::this_thread::sleep_for(2s);
+  ASSERT_EQ(train.wait(), 0) << train.err();
+  const auto stopping_at = bus.frames().back().time_s;
+  b.signal(SIGTERM);
+  EXPECT_EQ(b.wait(5s), 0) << b.err();
+  a.signal(SIGTERM);
+  EXPECT_EQ(a.wait(5s), 0) << a.err();
+  run("cangw -F");
+  const auto frames = bus.frames();
+  std::cout << "standby:\n" << b.err();
+
+  // Node 1 sent no CarTarget, and its supervision never claimed master.
+  std::size_t node1_targets = 0, b_master = 0, a_not_master = 0, b_after_up = 0, b_ready_after_up = 0;
+  for (const auto& s : frames) {
+    if (s.time_s < braking_from || s.time_s > stopping_at) continue;
+    const auto d = decode(s.frame);
+    if (d && d->message->kind == bp::MessageKind::car_target) node1_targets += d->values[bp::car_target::node] == 1;
+    if (s.frame.id == kSupervisionA) a_not_master += role_of(s.frame) != bp::GatewayRole::master;
+    if (s.frame.id != kSupervisionB) continue;
+    b_master += role_of(s.frame) == bp::GatewayRole::master;
+    if (s.time_s > up_at) {
+      ++b_after_up;
+      b_ready_after_up += d && d->values[bp::gateway_supervision::ready] != 0;
+    }
+  }
+  EXPECT_EQ(node1_targets, 0u) << "the standby never took over";
+  EXPECT_EQ(b_master, 0u);
+  EXPECT_EQ(a_not_master, 0u) << a.err();
+  // Back on the bus as a ready standby.
+  EXPECT_GT(b_after_up, 20u) << "its status returned";
+  EXPECT_GT(b_ready_after_up, b_after_up / 2) << "ready to take over again";
+  EXPECT_NE(b.err().find("CAN interface vcan1 is down"), std::string::npos) << b.err();
+  EXPECT_NE(b.err().find("CAN interface vcan1 is up again"), std::string::npos) << b.err();
+  EXPECT_EQ(b.err().find("took over"), std::string::npos) << b.err();
+  EXPECT_EQ(b.err().find("does not follow its target"), std::string::npos)
+      << "the bogies follow the master's targets, not the standby's own";
 }

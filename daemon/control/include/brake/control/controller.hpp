@@ -99,9 +99,11 @@ class Controller {
   explicit Controller(const Config& config);  // throws std::invalid_argument on an invalid config
   const Outputs& step(const Inputs& in) noexcept;
   // Hot standby, at takeover: continue from the master's last applied
-  // correction (GatewayStatus.beta_hat_final, decel mode) and from its last
-  // targets, which the rate limit then moves from.
-  void adopt(double beta_hat_final_mps2, const std::array<double, kMaxBogies>& target_pressure_pa) noexcept;
+  // correction (GatewayStatus.beta_hat_final, decel mode).
+  void adopt_correction(double beta_hat_final_mps2) noexcept;
+  // Hot standby, every period: the target the bogie follows is the master's,
+  // so the rate limit moves from it and the bogie supervision judges by it.
+  void follow(std::size_t bogie, double target_pressure_pa) noexcept;
   const Config& config() const noexcept { return config_; }
   const Outputs& outputs() const noexcept { return out_; }
 

@@ -55,6 +55,7 @@ class Gateway {
     double beta_hat_final = 0;
   };
   void receive_gateway_frame(const proto::Frame& frame, double now_s) noexcept;
+  void follow_master() noexcept;
   void take_over() noexcept;
   proto::Frame status_frame(const control::Status& status, bool offline) noexcept;
 

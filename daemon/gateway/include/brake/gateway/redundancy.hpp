@@ -7,10 +7,12 @@
 //
 //   listening --(listen time over, no master heard, no higher priority listening)--> master
 //   listening --(a master, or a higher-priority unit, heard)--> standby
-//   standby   --(no master frame for the takeover time, own inputs fresh; a
+//   standby   --(no master frame, or a master that says it lost its inputs,
+//               for the takeover time; own inputs fresh for as long; a
 //               ready standby of higher priority first)--> master
 //   master    --(a master of higher priority heard, or any master after this
-//               unit missed the takeover time itself: frozen, resumed)--> standby
+//               unit could not act for the takeover time itself: frozen, or
+//               its inputs or bus gone)--> standby
 // A unit whose inputs or bus are gone never becomes master.
 #include <cstdint>
 #include <limits>
@@ -67,6 +69,10 @@ class Redundancy {
     return now_s - (partner_master_s_ > car_target_s_ ? partner_master_s_ : car_target_s_);
   }
   bool master_heard(double now_s) const noexcept { return master_silent_s(now_s) <= window_s_; }
+  // `since` is at least a takeover time ago (half a period of jitter allowed).
+  bool lasted(double since_s, double now_s) const noexcept {
+    return since_s != kNever && now_s - since_s >= window_s_ - 0.5 * period_s_;
+  }
   bool partner_outranks() const noexcept;
   void foreign(double now_s) noexcept;
 
@@ -86,6 +92,9 @@ class Redundancy {
   std::uint8_t partner_priority_ = 0;
   bool partner_ready_ = false;
   double ready_since_s_ = kNever;     // this unit could be master since then
+  double unready_since_s_ = kNever;   // ... or could not
+  bool displaced_ = false;            // a master that could not act for a takeover time
+  double partner_unready_since_s_ = kNever;
   double car_target_s_ = kNever;      // the last CarTarget not sent by this unit
   double unclaimed_target_s_ = kNever;  // a CarTarget with no master claim yet
 
