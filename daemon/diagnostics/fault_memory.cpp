@@ -62,14 +62,16 @@ void FaultMemory::clear(std::size_t index) noexcept {
   ++image_.sequence;
 }
 
-ActiveDtcs active_dtcs(std::uint16_t fault_flags, const control::Inputs& inputs, const control::Status& status,
-                       const control::TrainConfig& train) noexcept {
+ActiveDtcs active_dtcs(std::uint16_t fault_flags, bool foreign_master, const control::Inputs& inputs,
+                       const control::Status& status, const control::TrainConfig& train) noexcept {
+  static constexpr auto kForeignMaster = proto::dtc_spec("foreign_master");
   static constexpr auto kFeedbackMissing = proto::dtc_spec("bogie_feedback_missing");
   static constexpr auto kNotFollowing = proto::dtc_spec("bogie_not_following");
   static constexpr auto kEdMissing = proto::dtc_spec("ed_feedback_missing");
   ActiveDtcs active;
   for (std::size_t s = 0; s < proto::kDtcSpecs.size(); ++s)
     if (const int bit = proto::kDtcSpecs[s].fault_bit; bit >= 0) active[proto::dtc_index(s, 0)] = fault_flags & (1u << bit);
+  active[proto::dtc_index(kForeignMaster, 0)] = foreign_master;
   for (std::size_t b = 0; b < train.bogie_count(); ++b) {
     const auto& in = inputs.bogies[b];
     active[proto::dtc_index(kFeedbackMissing, b)] = !in.speed_valid || !in.pressure_valid || !in.load_valid;

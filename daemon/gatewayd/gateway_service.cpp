@@ -322,7 +322,8 @@ void GatewayService::record_faults(double now_s) {
   const auto& train = config_.control.train;
   const auto& inputs = gateway_.inputs().last_snapshot();
   const auto& out = gateway_.outputs();
-  const auto active = diagnostics::active_dtcs(gateway_.fault_flags(), inputs, out.status, train);
+  const auto active =
+      diagnostics::active_dtcs(gateway_.fault_flags(), gateway_.redundancy().foreign_master(), inputs, out.status, train);
   const auto snapshot =
       diagnostics::snapshot_of(inputs, out, static_cast<std::uint8_t>(gateway::wire_mode(out.status.mode)), train);
   const double wall = runtime::wall_s();

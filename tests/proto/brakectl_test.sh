@@ -46,7 +46,7 @@ expect "$load" "total          36 frames/period    486000 bit/s  48.60 %"
 load=$("$brakectl" busload --cars 2 --motor-cars 1 --period-ms 10 --bitrate 500000)
 expect "$load" "total          11 frames/period    148500 bit/s  29.70 %"
 table=$("$brakectl" dtc-table)
-[ "$(wc -l <<<"$table")" = 57 ] || fail "dtc-table: a heading and 56 codes"
+[ "$(wc -l <<<"$table")" = 58 ] || fail "dtc-table: a heading and 57 codes"
 expect "$table" "U1100-87  command_stale           train            yes      BrakeCommand older than timeouts.command_ms; full-service braking"
 expect "$table" "C111F-00  bogie_not_following     car 8 bogie 2"
 # A fault memory file that cannot be trusted is refused with the reason.

@@ -20,7 +20,7 @@ TEST(Dtc, EveryGatewayHealthBitHasExactlyOneTrainLevelCode) {
 }
 
 TEST(Dtc, PerSenderCodesCoverEveryBogieAndCarAndAllCodesAreDistinct) {
-  EXPECT_EQ(bp::kDtcCount, 16u + 2 * bp::kMaxBogies + bp::kMaxCars);
+  EXPECT_EQ(bp::kDtcCount, 16u + 1 + 2 * bp::kMaxBogies + bp::kMaxCars);
   std::set<std::uint32_t> codes;
   for (std::size_t i = 0; i < bp::kDtcCount; ++i) {
     const auto d = bp::dtc_at(i);

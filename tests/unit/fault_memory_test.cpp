@@ -112,7 +112,7 @@ TEST(FaultMemory, ActiveCodesComeFromTheFlagsAndFromEachSenderOfTheTrain) {
   in.ed[0].valid = false;  // the motor car's TCU is silent; car 2 has none
   brake::control::Status status;
   status.failed_bogies = 1u << 1;
-  const auto a = bd::active_dtcs(bp::fault_overrun | bp::fault_bogie_fault, in, status, train);
+  const auto a = bd::active_dtcs(bp::fault_overrun | bp::fault_bogie_fault, false, in, status, train);
   EXPECT_TRUE(a[kOverrun]);
   EXPECT_TRUE(a[bp::dtc_index(bp::dtc_spec("bogie_fault"), 0)]);
   EXPECT_FALSE(a[kCommand]);
@@ -123,4 +123,9 @@ TEST(FaultMemory, ActiveCodesComeFromTheFlagsAndFromEachSenderOfTheTrain) {
   EXPECT_TRUE(a[bp::dtc_index(bp::dtc_spec("ed_feedback_missing"), 0)]);
   EXPECT_FALSE(a[bp::dtc_index(bp::dtc_spec("ed_feedback_missing"), 1)]) << "a trailer has no ED";
   EXPECT_EQ(a.count(), 5u);
+  // A foreign master is a train-level code of its own (it has no GatewayHealth bit).
+  const auto foreign = bd::active_dtcs(0, true, in, status, train);
+  EXPECT_TRUE(foreign[bp::dtc_index(bp::dtc_spec("foreign_master"), 0)]);
+  EXPECT_EQ(foreign.count(), 4u) << "and the per-sender ones as before";
+  EXPECT_TRUE(bp::kDtcSpecs[bp::dtc_spec("foreign_master")].warning);
 }

@@ -1,7 +1,8 @@
 #pragma once
 // Diagnostic trouble codes: one per fault the gateway knows, defined once here
 // for the fault memory, its file, UDS and `brakectl dtc-table`. Each
-// GatewayHealth fault bit has a train-level code; faults of one sender (a
+// GatewayHealth fault bit has a train-level code, as has a foreign master on
+// the bus (GatewaySupervision); faults of one sender (a
 // bogie unit's feedback, a traction unit's feedback, a bogie that does not
 // follow) also have one code per sender.
 //
@@ -34,7 +35,7 @@ struct DtcSpec {
   std::string_view action;  // what the gateway does meanwhile
 };
 
-inline constexpr std::array<DtcSpec, 19> kDtcSpecs{{
+inline constexpr std::array<DtcSpec, 20> kDtcSpecs{{
     {"command_stale", 'U', 0x1100, 0x87, DtcScope::train, 0, true, "BrakeCommand older than timeouts.command_ms",
      "full-service braking"},
     {"speed_stale", 'U', 0x1101, 0x87, DtcScope::train, 1, false, "too few axle speeds fresh",
@@ -65,6 +66,9 @@ inline constexpr std::array<DtcSpec, 19> kDtcSpecs{{
      "the load reading disagrees with the mass the loop brakes", "limits follow the loop's mass, up to AW3+"},
     {"bogie_fault", 'C', 0x1004, 0x00, DtcScope::train, 15, true, "a bogie does not follow its target",
      "the others take its force"},
+    {"foreign_master", 'U', 0x1310, 0x00, DtcScope::train, -1, true,
+     "a CarTarget or gateway frame that no configured partner sent (GatewaySupervision.foreign_master)",
+     "counted and reported; a standby never becomes a second master"},
     {"bogie_feedback_missing", 'U', 0x1110, 0x87, DtcScope::bogie, -1, false,
      "this bogie unit's BogieFeedback missing or invalid", "its bogie braked on its last target"},
     {"ed_feedback_missing", 'U', 0x1130, 0x87, DtcScope::car, -1, false,

@@ -85,11 +85,11 @@ class FaultMemory {
   std::array<double, proto::kDtcCount> active_since_s_{};
 };
 
-// The DTCs active this period, from the gateway's fault flags and the
-// controller's inputs and status (per-sender codes only for the train's
-// bogies and motor cars).
-ActiveDtcs active_dtcs(std::uint16_t fault_flags, const control::Inputs& inputs, const control::Status& status,
-                       const control::TrainConfig& train) noexcept;
+// The DTCs active this period, from the gateway's fault flags, whether it
+// sees a foreign master, and the controller's inputs and status (per-sender
+// codes only for the train's bogies and motor cars).
+ActiveDtcs active_dtcs(std::uint16_t fault_flags, bool foreign_master, const control::Inputs& inputs,
+                       const control::Status& status, const control::TrainConfig& train) noexcept;
 Snapshot snapshot_of(const control::Inputs& inputs, const control::Outputs& outputs, std::uint8_t gateway_mode,
                      const control::TrainConfig& train) noexcept;
 
