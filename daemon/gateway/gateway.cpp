@@ -42,7 +42,7 @@ void Gateway::receive(const proto::Frame& frame, double now_s) noexcept {
 // partner's, or a foreign master's.
 void Gateway::receive_gateway_frame(const proto::Frame& frame, double now_s) noexcept {
   bp::Decoded d;
-  if (bp::unpack(frame, d) != bp::FrameError::none) return health_.frame_rejected(now_s);
+  if (inputs_.count_failed(bp::unpack(frame, d))) return health_.frame_rejected(now_s);
   switch (d.message->kind) {
     case bp::MessageKind::car_target: {
       namespace t = bp::car_target;

@@ -48,16 +48,24 @@ bool InputImage::reject(Rejection r) noexcept {
   return false;
 }
 
+bool InputImage::count_failed(bp::FrameError error) noexcept {
+  switch (error) {
+    case bp::FrameError::none:
+    case bp::FrameError::unknown_id: return false;
+    case bp::FrameError::length: reject(Rejection::length); break;
+    case bp::FrameError::crc: reject(Rejection::crc); break;
+    case bp::FrameError::out_of_range: reject(Rejection::out_of_range); break;
+  }
+  return true;
+}
+
 bool InputImage::receive(const proto::Frame& frame, double now_s) noexcept {
   const auto address = bp::find_address(frame.id, frame.extended);
   if (!address || address->message->sender == bp::Sender::gateway) return false;
   bp::Decoded d;
-  switch (bp::unpack(frame, d)) {
-    case bp::FrameError::none: break;
-    case bp::FrameError::length: return reject(Rejection::length);
-    case bp::FrameError::crc: return reject(Rejection::crc);
-    case bp::FrameError::out_of_range: return reject(Rejection::out_of_range);
-    case bp::FrameError::unknown_id: return false;
+  if (const auto error = bp::unpack(frame, d); error != bp::FrameError::none) {
+    count_failed(error);
+    return false;
   }
   Sender* sender = &command_;
   switch (d.message->kind) {

@@ -194,6 +194,36 @@ TEST(Gateway, RejectedFramesShowInHealthAndChangeNoOutput) {
   }
   EXPECT_EQ(attacked.health().counters().rejected_frames, 100u);
   EXPECT_EQ(decode(*find(attacked.step(now), 0x501)).values[bp::gateway_health::rejected_frames], 100);
+  EXPECT_EQ(attacked.inputs().rejections()[bg::Rejection::crc], 50u);
+  EXPECT_EQ(attacked.inputs().rejections()[bg::Rejection::length], 50u);
+}
+
+TEST(Gateway, AnotherGatewaysBrokenFrameIsCountedByReasonAndChangesNoRole) {
+  Train train;
+  bg::Gateway standby(train.config, {}, {true, 1, 1, 2, 0.1});
+  double now = 0;
+  for (int k = 0; k < 30; ++k, now += kPeriod) {
+    train.send_to(standby, now);
+    // The partner's claim to be master with a broken CRC, and a truncated CarTarget.
+    std::array<double, bp::gateway_supervision::count> claim{};
+    claim[bp::gateway_supervision::role] = static_cast<double>(bg::Role::master);
+    claim[bp::gateway_supervision::priority] = 2;
+    bp::Frame f;
+    bp::pack(bp::spec(bp::MessageKind::gateway_supervision), 0, static_cast<std::uint8_t>(k), claim, f);
+    f.data[0] ^= 0x01;
+    standby.receive(f, now);
+    std::array<double, bp::car_target::count> target{};
+    bp::pack(bp::spec(bp::MessageKind::car_target), 0, static_cast<std::uint8_t>(k), target, f);
+    f.len = 5;
+    standby.receive(f, now);
+    standby.step(now);
+  }
+  EXPECT_EQ(standby.inputs().rejections()[bg::Rejection::crc], 30u);
+  EXPECT_EQ(standby.inputs().rejections()[bg::Rejection::length], 30u);
+  EXPECT_EQ(standby.health().counters().rejected_frames, 60u);
+  // Neither was heard as a master: alone on the bus, it became master itself.
+  EXPECT_EQ(standby.redundancy().role(), bg::Role::master);
+  EXPECT_FALSE(standby.redundancy().foreign_master());
 }
 
 TEST(Gateway, OfflineStatusSaysOffline) {

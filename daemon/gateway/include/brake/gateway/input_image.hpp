@@ -40,6 +40,9 @@ class InputImage {
   // What the last snapshot() returned.
   const control::Inputs& last_snapshot() const noexcept { return inputs_; }
   const RejectionCounts& rejections() const noexcept { return rejections_; }
+  // Counts a frame that failed its checks, by reason; also the other
+  // gateway's, which the gateway unpacks itself. False when `error` is none.
+  bool count_failed(proto::FrameError error) noexcept;
   // When the last frame of the train was accepted: whether this unit hears its bus.
   double last_accepted_s() const noexcept { return last_accepted_s_; }
 
