@@ -169,8 +169,9 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
                                        double span_s) noexcept {
   const auto& k = config_.control;
   if (!braking) {
-    adaptive_running_ = adaptive_on_ = false;
+    adaptive_running_ = adaptive_on_ = adaptive_slid_ = false;
     adaptive_final_ = adaptive_applied_ = 0;
+    adaptive_slide_cap_ = k.beta_limit_mps2;
     adaptive_held_ = {};
     adaptive_trim_ = 0;
     return 0;
@@ -227,10 +228,14 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
   double raw = std::clamp(adaptive_held_.nominal_for(target) - target + adaptive_trim_, -k.beta_limit_mps2,
                           k.beta_limit_mps2);
   // As decel's hold rule: no more force into a slide, and no less than before
-  // it. Only while it slides (and slide_hold_s after): adhesion is poor in
-  // patches, and a cap kept for the rest of the stop left a train that slid
-  // once under-braked by up to 0.5 m/s^2 long after the rail was dry again.
-  if (sliding) raw = adaptive_final_;
+  // it. And once the rail has slid in this application it is known to be
+  // poor: the correction may not add force beyond what it was then.
+  if (sliding) {
+    raw = adaptive_final_;
+    adaptive_slid_ = true;
+    adaptive_slide_cap_ = std::min(adaptive_slide_cap_, adaptive_final_);
+  }
+  if (adaptive_slid_) raw = std::min(raw, adaptive_slide_cap_);
   adaptive_final_ = raw;
   const double step = k.adaptive_rate_mps3 * dt_;
   adaptive_applied_ = std::clamp(adaptive_final_, adaptive_applied_ - step, adaptive_applied_ + step);

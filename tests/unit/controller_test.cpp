@@ -246,26 +246,6 @@ TEST(Controller, WhileSlidingBetaHoldsByDefaultAndRisesOnlyUnderThePapersLiteral
   }
 }
 
-// A wet patch early in the stop: no added force while an axle slides, but
-// once the rail holds again the adaptive correction goes on to what weak pads
-// need (it once stayed capped at its value at the slide for the whole stop).
-TEST(Controller, AfterASlideTheAdaptiveCorrectionAddsTheForceWeakPadsNeed) {
-  PointMassLoop loop;
-  loop.config.control.mode = bc::Mode::adaptive;
-  loop.true_friction_motor = loop.true_friction_trailer = 0.25;
-  bc::Controller controller(loop.config);
-  const double at_slide = -brake_until(loop, controller, 2.5);  // the correction, more force positive
-  ASSERT_GT(at_slide, 0.05) << "on, and still short of what the pads need";
-  loop.sliding = true;
-  while (loop.time < 3.5) loop.advance(controller.step(loop.inputs()));
-  loop.sliding = false;
-  while (loop.time < 12) loop.advance(controller.step(loop.inputs()));
-  const auto& s = controller.outputs().status;
-  std::cout << "correction at the slide " << at_slide << ", after it " << -s.beta_hat_final << "\n";
-  EXPECT_GT(-s.beta_hat_final, at_slide + 0.1);
-  EXPECT_NEAR(loop.decel, s.target_decel_mps2, 0.05) << "the weak train brakes at its target again";
-}
-
 // An axle far below the reference slides before its WSP unit flags it.
 TEST(Controller, AnAxleWellBelowTheReferenceCountsAsSlidingWithoutItsFlag) {
   PointMassLoop loop;

@@ -158,6 +158,8 @@ class Controller {
   GainDisturbance adaptive_held_;    // the estimate the correction is made from (dead zone)
   double adaptive_drift_s_ = 0;      // how long the estimate has been off it by the inner band
   double adaptive_trim_ = 0;         // m/s^2: the integrated part of the correction
+  bool adaptive_slid_ = false;       // an axle slid in this brake application
+  double adaptive_slide_cap_ = 1e9;  // the correction when it first did
   // What the traction units were asked for, through their response: the
   // adaptive mode's ED force, so that an error of their feedback is not one of its.
   std::array<double, kMaxCars> ed_expected_n_{};
