@@ -169,7 +169,7 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
                                        double span_s) noexcept {
   const auto& k = config_.control;
   if (!braking) {
-    adaptive_running_ = adaptive_on_ = adaptive_slid_ = false;
+    adaptive_running_ = adaptive_on_ = adaptive_slid_ = adaptive_sliding_ = false;
     adaptive_final_ = adaptive_applied_ = 0;
     adaptive_slide_cap_ = k.beta_limit_mps2;
     adaptive_held_ = {};
@@ -229,12 +229,20 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
                           k.beta_limit_mps2);
   // As decel's hold rule: no more force into a slide, and no less than before
   // it. And once the rail has slid in this application it is known to be
-  // poor: the correction may not add force beyond what it was then.
+  // poor: the correction may not add force beyond what it was then, a bound
+  // that rises while the axles hold, at half the rate after each further
+  // slide: a wet patch is left behind, rail that stays poor soon stops
+  // being probed.
   if (sliding) {
     raw = adaptive_final_;
+    if (!adaptive_sliding_) adaptive_recovery_mps3_ = adaptive_slid_ ? 0.5 * adaptive_recovery_mps3_
+                                                                      : k.adaptive_slide_recovery_mps3;
     adaptive_slid_ = true;
     adaptive_slide_cap_ = std::min(adaptive_slide_cap_, adaptive_final_);
+  } else if (adaptive_slid_) {
+    adaptive_slide_cap_ += adaptive_recovery_mps3_ * dt_;
   }
+  adaptive_sliding_ = sliding;
   if (adaptive_slid_) raw = std::min(raw, adaptive_slide_cap_);
   adaptive_final_ = raw;
   const double step = k.adaptive_rate_mps3 * dt_;

@@ -246,6 +246,32 @@ TEST(Controller, WhileSlidingBetaHoldsByDefaultAndRisesOnlyUnderThePapersLiteral
   }
 }
 
+// A wet patch early in the stop: no added force while an axle slides, and
+// no more than then for a while after; as the axles hold, the bound rises
+// and the correction goes on to what weak pads need.
+TEST(Controller, AfterASlideTheAdaptiveCorrectionRecoversToTheForceWeakPadsNeed) {
+  PointMassLoop loop;
+  loop.config.control.mode = bc::Mode::adaptive;
+  loop.true_friction_motor = loop.true_friction_trailer = 0.25;
+  bc::Controller controller(loop.config);
+  const double at_slide = -brake_until(loop, controller, 2.5);  // the correction, more force positive
+  ASSERT_GT(at_slide, 0.05) << "on, and still short of what the pads need";
+  loop.sliding = true;
+  while (loop.time < 3.5) loop.advance(controller.step(loop.inputs()));
+  loop.sliding = false;
+  // slide_hold_s (1 s) and then the bound's rise: no more than it allows.
+  const double rise = loop.config.control.adaptive_slide_recovery_mps3;
+  while (loop.time < 6) {
+    const auto& out = controller.step(loop.inputs());
+    ASSERT_LE(-out.status.beta_hat_final, at_slide + rise * (loop.time - 3.5) + 0.02) << loop.time;
+    loop.advance(out);
+  }
+  while (loop.time < 12) loop.advance(controller.step(loop.inputs()));
+  const auto& s = controller.outputs().status;
+  EXPECT_GT(-s.beta_hat_final, at_slide + 0.1);
+  EXPECT_NEAR(loop.decel, s.target_decel_mps2, 0.05) << "the weak train brakes at its target again";
+}
+
 // An axle far below the reference slides before its WSP unit flags it.
 TEST(Controller, AnAxleWellBelowTheReferenceCountsAsSlidingWithoutItsFlag) {
   PointMassLoop loop;

@@ -159,7 +159,9 @@ class Controller {
   double adaptive_drift_s_ = 0;      // how long the estimate has been off it by the inner band
   double adaptive_trim_ = 0;         // m/s^2: the integrated part of the correction
   bool adaptive_slid_ = false;       // an axle slid in this brake application
-  double adaptive_slide_cap_ = 1e9;  // the correction when it first did
+  double adaptive_slide_cap_ = 1e9;  // the correction when it first did, risen since
+  bool adaptive_sliding_ = false;    // in the last period
+  double adaptive_recovery_mps3_ = 0;  // how fast the cap rises now
   // What the traction units were asked for, through their response: the
   // adaptive mode's ED force, so that an error of their feedback is not one of its.
   std::array<double, kMaxCars> ed_expected_n_{};

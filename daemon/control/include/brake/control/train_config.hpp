@@ -97,6 +97,10 @@ struct ControlConfig {
   double adaptive_inner_dead_zone_mps2 = 0.01;  // ... or by this for adaptive_inner_time_s
   double adaptive_inner_time_s = 2.0;
   double adaptive_rate_mps3 = 2.0;        // and reaches the cylinders at most this fast
+  // After a slide the correction may add no force beyond its value then; the
+  // bound rises at this rate once the axles hold (poor rail is patchy), at
+  // half of it after each further slide.
+  double adaptive_slide_recovery_mps3 = 0.4;
   double adaptive_ed_lag_s = 0.15;        // how fast a traction unit follows its request
   // What the estimate does not explain (the cylinders' delivery, the lags) is
   // integrated over adaptive_trim_time_s, within +-adaptive_trim_limit_mps2.
