@@ -73,7 +73,7 @@ void Gateway::receive_gateway_frame(const proto::Frame& frame, double now_s) noe
 void Gateway::follow_master() noexcept {
   for (std::size_t c = 0; c < control::kMaxCars; ++c)
     if (partner_.car_target_seen[c])
-      for (std::size_t side = 0; side < 2; ++side) {
+      for (std::size_t side = 0; side < bp::kBogiesPerCar; ++side) {
         const auto b = bp::bogie_instance(c, side);
         controller_.follow(b, partner_.target_pressure_pa[b]);
       }
