@@ -162,7 +162,8 @@ GatewayConfig parse_gateway_config(std::string_view toml_text, const std::string
   red.enabled = r.boolean("redundancy.enabled", red.enabled);
   red.node = static_cast<std::uint8_t>(r.integer("redundancy.node", red.node, 0, static_cast<std::int64_t>(proto::kMaxGatewayNodes) - 1));
   red.priority = static_cast<std::uint8_t>(r.integer("redundancy.priority", red.priority, 1, 15));
-  red.takeover_periods = static_cast<unsigned>(r.integer("redundancy.takeover_periods", red.takeover_periods, 1, 50));
+  // Two at least: one period of silence cannot tell a dead master from this unit's own dead bus.
+  red.takeover_periods = static_cast<unsigned>(r.integer("redundancy.takeover_periods", red.takeover_periods, 2, 50));
   red.listen_s = static_cast<double>(r.integer("redundancy.listen_ms", std::lround(red.listen_s * 1e3), 10, 10000)) * 1e-3;
 
   auto& k = g.control.control;

@@ -27,6 +27,7 @@ void Redundancy::foreign(double now_s) noexcept {
 
 void Redundancy::car_target_seen(double now_s) noexcept {
   car_target_s_ = now_s;
+  train_periods_after_master_ = 0;
   if (!config_.enabled) return foreign(now_s);
   // The partner's claim may follow its first targets by a period (arbitration
   // puts 0x400 before its supervision); judged in step().
@@ -44,6 +45,7 @@ void Redundancy::supervision_seen(std::uint8_t node, Role role, std::uint8_t pri
   else if (partner_unready_since_s_ == kNever) partner_unready_since_s_ = now_s;
   if (role == Role::master) {
     partner_master_s_ = now_s;
+    train_periods_after_master_ = 0;
     master_seen_ = true;
     unclaimed_target_s_ = kNever;
   }
@@ -51,6 +53,8 @@ void Redundancy::supervision_seen(std::uint8_t node, Role role, std::uint8_t pri
 
 void Redundancy::partner_offline() noexcept {
   partner_s_ = partner_master_s_ = car_target_s_ = unclaimed_target_s_ = partner_unready_since_s_ = kNever;
+  // Its goodbye was heard: this unit's bus works, there is nothing to doubt.
+  train_periods_after_master_ = config_.takeover_periods;
 }
 
 // Priorities are distinct by configuration; should they not be, the lower node wins.
@@ -66,6 +70,10 @@ Role Redundancy::step(double now_s, bool ready) noexcept {
     last_step_s_ = now_s;
   }
   const bool was_absent = now_s - last_step_s_ > window_s_;
+  // A master that falls silent leaves the train talking; a unit that lost
+  // its own bus hears neither, though its inputs still look fresh for a
+  // takeover time.
+  if (train_s_ > std::max(last_step_s_, master_last_s())) ++train_periods_after_master_;
   last_step_s_ = now_s;
   if (unclaimed_target_s_ != kNever && now_s - unclaimed_target_s_ > 2 * period_s_) {
     foreign(now_s);
@@ -101,7 +109,8 @@ Role Redundancy::step(double now_s, bool ready) noexcept {
       const double waited_s = std::min(master_silent_s(now_s), now_s - ready_since_s_);
       const bool partner_will = partner_heard(now_s) && partner_outranks() &&
                                 (partner_role_ == Role::listening || (partner_ready_ && waited_s <= 3 * window_s_));
-      if ((!master_heard(now_s) || master_failing) && settled && !partner_will) {
+      const bool master_silent = !master_heard(now_s) && train_periods_after_master_ >= config_.takeover_periods;
+      if ((master_silent || master_failing) && settled && !partner_will) {
         role_ = Role::master;
         took_over_ = master_seen_;
       }

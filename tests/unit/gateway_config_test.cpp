@@ -188,6 +188,8 @@ TEST(GatewayConfig, RedundancyIsOffByDefaultAndRangeChecked) {
   EXPECT_DOUBLE_EQ(g.redundancy.listen_s, 0.25);
   EXPECT_EQ(error_of("[redundancy]\nnode = 2\n"), "gw.toml:2: redundancy.node: must be between 0 and 1");
   EXPECT_EQ(error_of("[redundancy]\npriority = 0\n"), "gw.toml:2: redundancy.priority: must be between 1 and 15");
+  EXPECT_EQ(error_of("[redundancy]\ntakeover_periods = 1\n"),
+            "gw.toml:2: redundancy.takeover_periods: must be between 2 and 50");
   EXPECT_EQ(error_of("[redundancy]\nenabled = true\ntakeover_periods = 10\nlisten_ms = 150\n"),
             "gw.toml:4: redundancy.listen_ms: shorter than two takeover times");
 }

@@ -21,7 +21,8 @@ bg::RedundancyConfig unit(std::uint8_t node, std::uint8_t priority) {
   return c;
 }
 
-// Periods of one unit with what it hears from a partner that sends every period.
+// Periods of one unit with what it hears from a partner that sends every
+// period; a ready unit hears the train's frames after the partner's.
 struct Bench {
   bg::Redundancy unit;
   double t = 0;
@@ -33,11 +34,18 @@ struct Bench {
     if (partner == Role::master || targets) unit.car_target_seen(t - 0.004);
     if (partner != Role::single)
       unit.supervision_seen(1 - unit.config().node, partner, partner_priority, partner_ready, t - 0.003);
+    if (ready) unit.train_heard(t - 0.002);
     return unit.step(t, ready);
   }
   Role quiet(bool ready = true) {
     t += kPeriod;
+    if (ready) unit.train_heard(t - 0.002);
     return unit.step(t, ready);
+  }
+  // Its own bus just went down: nothing heard, its inputs not yet stale.
+  Role deaf() {
+    t += kPeriod;
+    return unit.step(t, true);
   }
 };
 
@@ -135,6 +143,20 @@ TEST(Redundancy, AStandbyWithStaleInputsNeverTakesOver) {
   EXPECT_EQ(b.quiet(true), Role::standby);
   EXPECT_EQ(b.quiet(true), Role::standby);
   EXPECT_EQ(b.quiet(true), Role::master);
+}
+
+TEST(Redundancy, AStandbyWhoseBusGoesDownDoesNotTakeTheSilenceForTheMastersFailure) {
+  Bench b(unit(1, 1));
+  for (int i = 0; i < 20; ++i) b.period(Role::master, 2);
+  // The master and the train fall silent together; for a takeover time
+  // (and a period of doubt) the inputs still count as fresh.
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(b.deaf(), Role::standby) << i;
+  for (int i = 0; i < 50; ++i) EXPECT_EQ(b.quiet(false), Role::standby) << i;
+  // The same silence of the master with the train talking on is its failure.
+  Bench c(unit(1, 1));
+  for (int i = 0; i < 20; ++i) c.period(Role::master, 2);
+  c.quiet();
+  EXPECT_EQ(c.quiet(), Role::master);
 }
 
 TEST(Redundancy, AStandbyWhoseBusWasDownAndUpStaysStandbyWhenTheTrainIsHeardBeforeTheMaster) {

@@ -8,8 +8,9 @@
 //   listening --(listen time over, no master heard, no higher priority listening)--> master
 //   listening --(a master, or a higher-priority unit, heard)--> standby
 //   standby   --(no master frame, or a master that says it lost its inputs,
-//               for the takeover time; own inputs fresh for as long; a
-//               ready standby of higher priority first)--> master
+//               for the takeover time, while the train is heard every period;
+//               own inputs fresh for as long; a ready standby of higher
+//               priority first)--> master
 //   master    --(a master of higher priority heard, or any master after this
 //               unit could not act for the takeover time itself: frozen, or
 //               its inputs or bus gone)--> standby
@@ -40,6 +41,8 @@ class Redundancy {
 
   // A CarTarget on the bus: another unit sent it.
   void car_target_seen(double now_s) noexcept;
+  // An input frame of the train accepted: the bus is alive for this unit.
+  void train_heard(double now_s) noexcept { train_s_ = now_s; }
   // A GatewaySupervision of another unit; `ready`: it could be master.
   void supervision_seen(std::uint8_t node, Role role, std::uint8_t priority, bool ready, double now_s) noexcept;
   // The other unit's last GatewayStatus says offline (it was stopped): no
@@ -65,9 +68,8 @@ class Redundancy {
   static constexpr double kForeignLatchS = 1.0;
   bool partner_heard(double now_s) const noexcept { return now_s - partner_s_ <= window_s_; }
   bool partner_claims_master(double now_s) const noexcept { return now_s - partner_master_s_ <= window_s_; }
-  double master_silent_s(double now_s) const noexcept {
-    return now_s - (partner_master_s_ > car_target_s_ ? partner_master_s_ : car_target_s_);
-  }
+  double master_last_s() const noexcept { return partner_master_s_ > car_target_s_ ? partner_master_s_ : car_target_s_; }
+  double master_silent_s(double now_s) const noexcept { return now_s - master_last_s(); }
   bool master_heard(double now_s) const noexcept { return master_silent_s(now_s) <= window_s_; }
   // `since` is at least a takeover time ago (half a period of jitter allowed).
   bool lasted(double since_s, double now_s) const noexcept {
@@ -96,6 +98,9 @@ class Redundancy {
   bool displaced_ = false;            // a master that could not act for a takeover time
   double partner_unready_since_s_ = kNever;
   double car_target_s_ = kNever;      // the last CarTarget not sent by this unit
+  double train_s_ = kNever;           // the last input frame of the train
+  // Periods in which the train was heard after the master's last frame.
+  unsigned train_periods_after_master_ = 0;
   double unclaimed_target_s_ = kNever;  // a CarTarget with no master claim yet
 
   double foreign_s_ = kNever;
