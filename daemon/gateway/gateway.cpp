@@ -34,7 +34,7 @@ void Gateway::receive(const proto::Frame& frame, double now_s) noexcept {
   if (const auto a = bp::find_address(frame.id, frame.extended); a && a->message->sender == bp::Sender::gateway)
     return receive_gateway_frame(frame, now_s);
   const auto before = inputs_.rejections().total();
-  if (inputs_.receive(frame, now_s)) redundancy_.train_heard(now_s);
+  if (inputs_.receive(frame, now_s)) redundancy_.train_heard();
   if (inputs_.rejections().total() != before) health_.frame_rejected(now_s);
 }
 

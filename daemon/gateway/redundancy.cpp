@@ -25,9 +25,14 @@ void Redundancy::foreign(double now_s) noexcept {
   ++foreign_count_;
 }
 
+void Redundancy::train_heard() noexcept {
+  after_master_.heard = true;
+  if (partner_unready_since_s_ != kNever) while_master_unready_.heard = true;
+}
+
 void Redundancy::car_target_seen(double now_s) noexcept {
   car_target_s_ = now_s;
-  train_periods_after_master_ = 0;
+  after_master_.reset();
   if (!config_.enabled) return foreign(now_s);
   // The partner's claim may follow its first targets by a period (arbitration
   // puts 0x400 before its supervision); judged in step().
@@ -37,15 +42,20 @@ void Redundancy::car_target_seen(double now_s) noexcept {
 void Redundancy::supervision_seen(std::uint8_t node, Role role, std::uint8_t priority, bool ready,
                                   double now_s) noexcept {
   if (!config_.enabled || node == config_.node || node >= proto::kMaxGatewayNodes || role == Role::single) return foreign(now_s);
+  if (now_s - partner_s_ > window_s_) partner_back_s_ = now_s;
   partner_s_ = now_s;
   partner_role_ = role;
   partner_priority_ = priority;
   partner_ready_ = ready;
-  if (ready) partner_unready_since_s_ = kNever;
-  else if (partner_unready_since_s_ == kNever) partner_unready_since_s_ = now_s;
+  if (ready) {
+    partner_unready_since_s_ = kNever;
+    while_master_unready_.reset();
+  } else if (partner_unready_since_s_ == kNever) {
+    partner_unready_since_s_ = now_s;
+  }
   if (role == Role::master) {
     partner_master_s_ = now_s;
-    train_periods_after_master_ = 0;
+    after_master_.reset();
     master_seen_ = true;
     unclaimed_target_s_ = kNever;
   }
@@ -54,7 +64,7 @@ void Redundancy::supervision_seen(std::uint8_t node, Role role, std::uint8_t pri
 void Redundancy::partner_offline() noexcept {
   partner_s_ = partner_master_s_ = car_target_s_ = unclaimed_target_s_ = partner_unready_since_s_ = kNever;
   // Its goodbye was heard: this unit's bus works, there is nothing to doubt.
-  train_periods_after_master_ = config_.takeover_periods;
+  after_master_.periods = config_.takeover_periods;
 }
 
 // Priorities are distinct by configuration; should they not be, the lower node wins.
@@ -70,11 +80,9 @@ Role Redundancy::step(double now_s, bool ready) noexcept {
     last_step_s_ = now_s;
   }
   const bool was_absent = now_s - last_step_s_ > window_s_;
-  // A master that falls silent leaves the train talking; a unit that lost
-  // its own bus hears neither, though its inputs still look fresh for a
-  // takeover time.
-  if (train_s_ > std::max(last_step_s_, master_last_s())) ++train_periods_after_master_;
   last_step_s_ = now_s;
+  after_master_.period_ended();
+  while_master_unready_.period_ended();
   if (unclaimed_target_s_ != kNever && now_s - unclaimed_target_s_ > 2 * period_s_) {
     foreign(now_s);
     unclaimed_target_s_ = kNever;
@@ -101,15 +109,22 @@ Role Redundancy::step(double now_s, bool ready) noexcept {
       // up), it first listens for a takeover time: a live master is heard
       // within it, a silence from before is not a master's failure.
       const bool settled = ready && lasted(ready_since_s_, now_s);
-      // A master that still sends but says it lost its own inputs hands over.
-      const bool master_failing = partner_claims_master(now_s) && lasted(partner_unready_since_s_, now_s);
+      // A master that falls silent leaves the train talking; a unit that
+      // lost its own bus hears neither, though its inputs still look fresh
+      // for a takeover time.
+      const bool master_silent = !master_heard(now_s) && after_master_.periods >= config_.takeover_periods;
+      // A master that still sends but says it lost its own inputs hands
+      // over, once this unit has heard the train for twice as long meanwhile:
+      // a stall of the train itself makes both units lose their inputs, the
+      // master only a period earlier or later.
+      const bool master_failing = partner_claims_master(now_s) && lasted(partner_unready_since_s_, now_s) &&
+                                  while_master_unready_.periods >= 2 * config_.takeover_periods;
       // A partner of higher priority that is still listening, or a ready
       // standby, becomes master itself (after settling, too); it gets three
       // takeover times from when the master fell silent or this unit became ready.
       const double waited_s = std::min(master_silent_s(now_s), now_s - ready_since_s_);
       const bool partner_will = partner_heard(now_s) && partner_outranks() &&
                                 (partner_role_ == Role::listening || (partner_ready_ && waited_s <= 3 * window_s_));
-      const bool master_silent = !master_heard(now_s) && train_periods_after_master_ >= config_.takeover_periods;
       if ((master_silent || master_failing) && settled && !partner_will) {
         role_ = Role::master;
         took_over_ = master_seen_;
@@ -123,7 +138,11 @@ Role Redundancy::step(double now_s, bool ready) noexcept {
       // than the partner's claim takes to arrive.
       if (was_absent || lasted(unready_since_s_, now_s)) displaced_ = true;
       else if (ready && now_s - ready_since_s_ > 2 * window_s_) displaced_ = false;
-      if (partner_claims_master(now_s) && (partner_outranks() || displaced_)) {
+      // A claim from a partner just back from a longer silence can be one it
+      // sent before it stalled: it yields itself (it was displaced), unless
+      // it still claims a takeover time later.
+      const bool partner_back = now_s - partner_back_s_ < window_s_;
+      if (partner_claims_master(now_s) && (displaced_ || (partner_outranks() && !partner_back))) {
         role_ = Role::standby;
         displaced_ = false;
       }

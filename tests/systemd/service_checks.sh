@@ -47,9 +47,15 @@ done
 check "no new privileges" grep -q -P '^NoNewPrivs:\t1$' "$st"
 check "a seccomp filter is on" grep -q -P '^Seccomp:\t2$' "$st"
 check "a thread runs SCHED_FIFO at the configured priority $priority" test "$(fifo_threads "$pid" "$priority")" -ge 1
-locked=$(awk '/^VmLck:/ { print $2 }' "$st") rss=$(awk '/^VmRSS:/ { print $2 }' "$st")
-echo "VmLck $locked kB, VmRSS $rss kB"
-check "its memory is locked (VmLck covers VmRSS)" test "$locked" -ge "$rss"
+# Per mapping, from one read of smaps: those with resident pages that are
+# not locked (no "lo" in VmFlags). The kernel's own [vdso] and [vvar] cannot
+# be locked (VM_DONTEXPAND) and do not count.
+unlocked=$(awk '/^[0-9a-f]+-[0-9a-f]+ / { name = NF >= 6 ? $6 : "[anon]" } /^Rss:/ { rss = $2 }
+  /^VmFlags:/ { if (rss > 0 && !/ lo( |$)/ && name != "[vdso]" && name != "[vvar]") printf "%s:%dkB ", name, rss }' \
+  "/proc/$pid/smaps")
+echo "VmLck $(awk '/^VmLck:/ { print $2 }' "$st") kB, VmRSS $(awk '/^VmRSS:/ { print $2 }' "$st") kB;" \
+  "resident, not locked: ${unlocked:-none}"
+check "its memory is locked (every mapping with resident pages)" test -z "$unlocked"
 # Writes as the daemon's user in the daemon's own mount namespace.
 as_daemon() { nsenter -t "$pid" -m -- setpriv --reuid="$uid" --regid="$gid" --clear-groups "$@" 2>/dev/null; }
 cannot_write() { ! as_daemon touch "$1"; }
@@ -158,7 +164,8 @@ check "python-can reads it and converts it to ASC and BLF" /usr/bin/python3 "$(d
   "$results/recording.log" "$results"
 # canplayer replays 3 s of it onto can1; candump there sees the same frames.
 awk 'NR == 1 { t0 = substr($1, 2) + 0 } substr($1, 2) + 0 - t0 <= 3' "$results/recording.log" >"$results/excerpt.log"
-candump -L can1 >"$results/replayed.log" & replay_dump=$!
+# 4 MiB of receive buffer: candump must not drop frames on a busy TCG host.
+candump -L -r 4194304 can1 >"$results/replayed.log" & replay_dump=$!
 sleep 0.3
 canplayer -I "$results/excerpt.log" can1=can0
 sleep 0.3; kill "$replay_dump"; wait "$replay_dump" 2>/dev/null

@@ -34,12 +34,12 @@ struct Bench {
     if (partner == Role::master || targets) unit.car_target_seen(t - 0.004);
     if (partner != Role::single)
       unit.supervision_seen(1 - unit.config().node, partner, partner_priority, partner_ready, t - 0.003);
-    if (ready) unit.train_heard(t - 0.002);
+    if (ready) unit.train_heard();
     return unit.step(t, ready);
   }
   Role quiet(bool ready = true) {
     t += kPeriod;
-    if (ready) unit.train_heard(t - 0.002);
+    if (ready) unit.train_heard();
     return unit.step(t, ready);
   }
   // Its own bus just went down: nothing heard, its inputs not yet stale.
@@ -174,10 +174,23 @@ TEST(Redundancy, AMasterThatLostItsInputsHandsOverToAReadyStandby) {
   // The standby: the master still sends, but says it is not ready.
   Bench standby(unit(1, 1));
   for (int i = 0; i < 20; ++i) standby.period(Role::master, 2);
-  EXPECT_EQ(standby.period(Role::master, 2, true, false, false), Role::standby) << "one period is doubt";
-  EXPECT_EQ(standby.period(Role::master, 2, true, false, false), Role::standby);
+  // Twice the takeover time of hearing the train while the master says it cannot.
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(standby.period(Role::master, 2, true, false, false), Role::standby) << i;
   EXPECT_EQ(standby.period(Role::master, 2, true, false, false), Role::master);
   EXPECT_TRUE(standby.unit.took_over());
+  // A stall of the train: both lose their inputs, and the master says so
+  // while this unit's inputs still look fresh. The train back, this unit
+  // hears it a period before the master is ready again.
+  Bench stall(unit(1, 1));
+  for (int i = 0; i < 20; ++i) stall.period(Role::master, 2);
+  for (int i = 0; i < 3; ++i) {
+    stall.t += kPeriod;
+    stall.unit.car_target_seen(stall.t - 0.004);
+    stall.unit.supervision_seen(0, Role::master, 2, false, stall.t - 0.003);
+    EXPECT_EQ(stall.unit.step(stall.t, true), Role::standby) << i;
+  }
+  EXPECT_EQ(stall.period(Role::master, 2, true, false, false), Role::standby);
+  for (int i = 0; i < 20; ++i) EXPECT_EQ(stall.period(Role::master, 2), Role::standby) << i;
   // Not when it is not ready itself.
   Bench stale(unit(1, 1));
   for (int i = 0; i < 20; ++i) stale.period(Role::master, 2);
@@ -221,10 +234,10 @@ TEST(Redundancy, AUnitWithStaleInputsAtStartUpWaitsAsStandby) {
 }
 
 TEST(Redundancy, TwoMastersResolveByPriorityWithinOnePeriod) {
+  // Both heard each other; then both claim at once.
   Bench low(unit(1, 1));
-  while (low.quiet() != Role::master) {
+  while (low.period(Role::standby, 2, true, false, false) != Role::master) {
   }
-  // A master of higher priority appears (both claimed at once).
   EXPECT_EQ(low.period(Role::master, 2), Role::standby);
   EXPECT_FALSE(low.unit.sends_targets());
   EXPECT_FALSE(low.unit.foreign_master()) << "a partner, not a foreign master";
@@ -233,6 +246,25 @@ TEST(Redundancy, TwoMastersResolveByPriorityWithinOnePeriod) {
   while (high.quiet() != Role::master) {
   }
   for (int i = 0; i < 10; ++i) EXPECT_EQ(high.period(Role::master, 1), Role::master) << "the other one yields";
+}
+
+TEST(Redundancy, AClaimFromAPartnerBackFromAStallWaitsForItToYield) {
+  // The master that took over hears the resumed one's claim, sent before
+  // it froze: that one yields itself in its next period.
+  Bench b(unit(1, 1));
+  for (int i = 0; i < 20; ++i) b.period(Role::master, 2);
+  for (int i = 0; i < 3; ++i) b.quiet();
+  ASSERT_EQ(b.unit.role(), Role::master);
+  for (int i = 0; i < 100; ++i) b.quiet();  // the partner frozen for a second
+  EXPECT_EQ(b.period(Role::master, 2), Role::master) << "a claim from before its stall";
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(b.period(Role::standby, 2), Role::master) << i;
+  // A partner of higher priority that keeps claiming after its return wins.
+  Bench c(unit(1, 1));
+  for (int i = 0; i < 20; ++i) c.period(Role::master, 2);
+  for (int i = 0; i < 103; ++i) c.quiet();
+  EXPECT_EQ(c.period(Role::master, 2), Role::master);
+  EXPECT_EQ(c.period(Role::master, 2), Role::master);
+  EXPECT_EQ(c.period(Role::master, 2), Role::standby);
 }
 
 TEST(Redundancy, AMasterThatWasFrozenYieldsToTheMasterThatTookOverWhatEverItsPriority) {

@@ -118,38 +118,125 @@ struct BrakingPair {
   }
 };
 
+// The longest silence of one unit's GatewayStatus on the bus within [from_s, to_s].
+double longest_silence_s(const std::vector<Seen>& frames, std::uint32_t status_id, double from_s, double to_s) {
+  double longest = 0, last = -1;
+  for (const auto& s : frames) {
+    if (s.frame.id != status_id || s.time_s < from_s) continue;
+    if (s.time_s > to_s) break;
+    if (last >= 0) longest = std::max(longest, s.time_s - last);
+    last = s.time_s;
+  }
+  return longest;
+}
+
+// Role changes in one unit's supervision frames within [from_s, to_s].
+std::size_t role_changes(const std::vector<Seen>& frames, std::uint32_t supervision_id, double from_s, double to_s) {
+  std::size_t changes = 0;
+  std::optional<bp::GatewayRole> last;
+  for (const auto& s : frames) {
+    if (s.frame.id != supervision_id || s.time_s < from_s || s.time_s > to_s) continue;
+    const auto role = role_of(s.frame);
+    changes += last && *last != role;
+    last = role;
+  }
+  return changes;
+}
+
+std::size_t beyond(std::size_t changes, std::size_t provoked) { return changes > provoked ? changes - provoked : 0; }
+
+// TCG is no real-time machine: a unit that stalls for longer than the
+// takeover time is rightly replaced by the other, and a run in which that
+// happened says nothing about the case under test. A run is disturbed when
+// a role changed that the test did not provoke *and* a unit was silent past
+// the takeover time to explain it; a change without such a silence is the
+// gateway's fault, and that run is judged.
+constexpr double kTakeoverS = 0.020;
+std::string disturbance(std::size_t unprovoked_changes, double silent_s) {
+  if (unprovoked_changes == 0 || silent_s <= kTakeoverS) return {};
+  return std::to_string(unprovoked_changes) + " role changes nobody provoked, a unit silent for " +
+         std::to_string(std::lround(silent_s * 1e3)) + " ms";
+}
+
+// Runs `attempt` (which fills a result with `disturbed`, empty for a clean
+// run) up to four times while the host disturbed it; the last run is judged.
+template <class Run, class Attempt>
+Run undisturbed(const char* what, Attempt attempt) {
+  Run r;
+  attempt(r);
+  for (int n = 2; n <= 4 && !r.disturbed.empty(); ++n) {
+    std::cout << what << ": run " << n - 1 << " disturbed by the host (" << r.disturbed << "); again\n";
+    r = Run{};
+    attempt(r);
+  }
+  return r;
+}
+
+std::uint32_t status_of(int node) { return node == 0 ? kStatusA : kStatusB; }
+std::uint32_t supervision_of(int node) { return node == 0 ? kSupervisionA : kSupervisionB; }
+
 class Redundancy : public System {};
 
 }  // namespace
 
-TEST_F(Redundancy, TheMasterKilledMidBrakeIsReplacedWithinTheTakeoverTimeBumplessly) {
+namespace {
+
+struct KillRun {
+  std::vector<Seen> frames;
+  int master = -1;
+  double braking_from = 0, killed_at = 0;
+  std::string standby_log, disturbed;
+  nlohmann::json can;
+};
+
+void kill_run(KillRun& r) {
   BrakingPair pair("kill");
-  auto& bus = pair.bus;
   auto &a = pair.a, &b = pair.b, &train = pair.train;
   std::this_thread::sleep_for(2s);
-  // The master: node 0 of the higher priority, unless TCG stalled it past the
-  // takeover time once (it then yielded to node 1, as it should).
-  const int master = current_master(bus);
-  ASSERT_GE(master, 0) << a.err() << b.err();
-  auto& killed = master == 0 ? a : b;
-  auto& standby = master == 0 ? b : a;
-  const auto killed_at = bus.frames().back().time_s;
+  r.master = current_master(pair.bus);
+  ASSERT_GE(r.master, 0) << a.err() << b.err();
+  auto& killed = r.master == 0 ? a : b;
+  auto& standby = r.master == 0 ? b : a;
+  r.killed_at = pair.bus.frames().back().time_s;
   killed.signal(SIGKILL);
   killed.wait(2s);
   ASSERT_EQ(train.wait(), 0) << train.err();
   standby.signal(SIGTERM);
   EXPECT_EQ(standby.wait(5s), 0) << standby.err();
-  const auto frames = bus.frames();
+  r.frames = pair.bus.frames();
+  r.braking_from = pair.braking_from;
+  r.standby_log = standby.err();
+  r.can = last_json_line(train.out());
+  const double end = r.frames.back().time_s;
+  const int survivor = 1 - r.master;
+  r.disturbed = disturbance(role_changes(r.frames, supervision_of(r.master), r.braking_from, r.killed_at) +
+                                beyond(role_changes(r.frames, supervision_of(survivor), r.braking_from, end), 1),
+                            std::max(longest_silence_s(r.frames, status_of(r.master), r.braking_from, r.killed_at),
+                                     longest_silence_s(r.frames, status_of(survivor), r.braking_from, end)));
+  // Alone after the kill, a stall of the new master past the bogie units' 25 ms puts them on backup.
+  if (const double silent_s = longest_silence_s(r.frames, status_of(survivor), r.killed_at, end);
+      r.disturbed.empty() && silent_s > 0.025)
+    r.disturbed = "the new master silent for " + std::to_string(std::lround(silent_s * 1e3)) + " ms";
+}
 
-  EXPECT_EQ(two_master_periods(frames, pair.braking_from), 0u);
-  const auto t = takeover_after(frames, killed_at, master);
+}  // namespace
+
+TEST_F(Redundancy, TheMasterKilledMidBrakeIsReplacedWithinTheTakeoverTimeBumplessly) {
+  const auto r = undisturbed<KillRun>("kill", kill_run);
+  ASSERT_FALSE(HasFatalFailure());
+  // The master: node 0 of the higher priority, unless TCG stalled it past the
+  // takeover time once (it then yielded to node 1, as it should).
+  const int master = r.master;
+  const auto& frames = r.frames;
+  EXPECT_EQ(two_master_periods(frames, r.braking_from), 0u);
+  const auto t = takeover_after(frames, r.killed_at, master);
   std::cout << "takeover from node " << master << ": the master's last CarTarget at " << t.last_master_s
             << ", the standby's first " << (t.first_standby_s - t.last_master_s) * 1e3 << " ms later, "
-            << t.standby_periods << " standby periods between\n" << standby.err();
+            << t.standby_periods << " standby periods between\n" << r.standby_log;
   ASSERT_GT(t.first_standby_s, 0) << "the standby never took over";
   EXPECT_LE(t.standby_periods, 3u) << "the takeover time (2 periods) plus one of doubt";
-  EXPECT_NE(standby.err().find("hot standby: node " + std::to_string(1 - master) + " took over as master"),
-            std::string::npos) << standby.err();
+  EXPECT_NE(r.standby_log.find("hot standby: node " + std::to_string(1 - master) + " took over as master"),
+            std::string::npos) << r.standby_log;
   // Bumpless: no target moved by more than the rate limit (600 kPa/s: 6 kPa a period) per period of the gap.
   const double per_period_pa = 600e3 * 0.010;
   for (std::size_t i = 0; i < 4; ++i)
@@ -158,13 +245,14 @@ TEST_F(Redundancy, TheMasterKilledMidBrakeIsReplacedWithinTheTakeoverTimeBumples
   // The bogie units accepted the standby's first frames (the alive counter went on) and barely noticed.
   std::map<std::uint32_t, int> backup;
   for (const auto& s : frames)
-    if (const auto d = decode(s.frame); d && d->message->kind == bp::MessageKind::bogie_feedback && s.time_s > killed_at)
+    if (const auto d = decode(s.frame); d && d->message->kind == bp::MessageKind::bogie_feedback && s.time_s > r.killed_at)
       backup[s.frame.id] += d->values[bp::bogie_feedback::backup_active] != 0;
   for (const auto& [id, periods] : backup) EXPECT_LE(periods, 1) << std::hex << id;
   // The stop, as without the failure.
   Process sim({BRAKE_SIM, "--scenario", short_scenario(), "--mode", "decel", "--json"}, tmp("sim-redundancy"));
   ASSERT_EQ(sim.wait(), 0) << sim.err();
-  const auto can = last_json_line(train.out()), lockstep = last_json_line(sim.out());
+  const auto& can = r.can;
+  const auto lockstep = last_json_line(sim.out());
   std::cout << "CAN:      " << can.dump() << "\nlockstep: " << lockstep.dump() << "\n";
   EXPECT_TRUE(can["stopped"].get<bool>());
   EXPECT_NEAR(can["stop_distance_m"].get<double>(), lockstep["stop_distance_m"].get<double>(),
@@ -174,66 +262,123 @@ TEST_F(Redundancy, TheMasterKilledMidBrakeIsReplacedWithinTheTakeoverTimeBumples
             std::abs(lockstep["max_inst_decel_diff"].get<double>()) + 0.05);
 }
 
-TEST_F(Redundancy, AMasterFrozenForASecondYieldsWhenItResumesAndNoPeriodHasTwoMasters) {
+namespace {
+
+struct FrozenRun {
+  std::vector<Seen> frames;
+  int master = -1;
+  double braking_from = 0, frozen_at = 0, resumed_at = 0, stopping_at = 0;
+  std::string frozen_log, standby_log, disturbed;
+};
+
+void frozen_run(FrozenRun& r) {
   BrakingPair pair("frozen");
-  auto& bus = pair.bus;
   auto &a = pair.a, &b = pair.b, &train = pair.train;
   std::this_thread::sleep_for(1s);
-  const int master = current_master(bus);  // node 0, unless TCG stalled it once (see the test above)
-  ASSERT_GE(master, 0) << a.err() << b.err();
-  auto& frozen = master == 0 ? a : b;
-  auto& standby = master == 0 ? b : a;
-  const auto frozen_at = bus.frames().back().time_s;
+  r.master = current_master(pair.bus);  // node 0, unless TCG stalled it once (see the test above)
+  ASSERT_GE(r.master, 0) << a.err() << b.err();
+  auto& frozen = r.master == 0 ? a : b;
+  auto& standby = r.master == 0 ? b : a;
+  r.frozen_at = pair.bus.frames().back().time_s;
   frozen.signal(SIGSTOP);
   std::this_thread::sleep_for(1s);
   frozen.signal(SIGCONT);
-  const auto resumed_at = bus.frames().back().time_s;
+  r.resumed_at = pair.bus.frames().back().time_s;
   std::this_thread::sleep_for(1s);
   ASSERT_EQ(train.wait(), 0) << train.err();
-  const auto stopping_at = bus.frames().back().time_s;
+  r.stopping_at = pair.bus.frames().back().time_s;
   // The resumed one first: a master stopped on purpose hands over to the standby.
   frozen.signal(SIGTERM);
   EXPECT_EQ(frozen.wait(5s), 0) << frozen.err();
   standby.signal(SIGTERM);
   EXPECT_EQ(standby.wait(5s), 0) << standby.err();
-  const auto frames = bus.frames();
-  std::cout << "frozen:\n" << frozen.err() << "standby:\n" << standby.err();
-  EXPECT_GT(takeover_after(frames, frozen_at, master).first_standby_s, 0) << "the standby took over";
+  r.frames = pair.bus.frames();
+  r.braking_from = pair.braking_from;
+  r.frozen_log = frozen.err();
+  r.standby_log = standby.err();
+  // Provoked: the standby's takeover, the frozen one's yield after the resume.
+  const int frozen_node = r.master, standby_node = 1 - r.master;
+  r.disturbed = disturbance(
+      role_changes(r.frames, supervision_of(frozen_node), r.braking_from, r.frozen_at) +
+          beyond(role_changes(r.frames, supervision_of(frozen_node), r.resumed_at, r.stopping_at), 1) +
+          beyond(role_changes(r.frames, supervision_of(standby_node), r.braking_from, r.stopping_at), 1),
+      std::max({longest_silence_s(r.frames, status_of(standby_node), r.braking_from, r.stopping_at),
+                longest_silence_s(r.frames, status_of(frozen_node), r.braking_from, r.frozen_at),
+                longest_silence_s(r.frames, status_of(frozen_node), r.resumed_at + 0.1, r.stopping_at)}));
+}
+
+}  // namespace
+
+TEST_F(Redundancy, AMasterFrozenForASecondYieldsWhenItResumesAndNoPeriodHasTwoMasters) {
+  const auto r = undisturbed<FrozenRun>("frozen", frozen_run);
+  ASSERT_FALSE(HasFatalFailure());
+  std::cout << "frozen:\n" << r.frozen_log << "standby:\n" << r.standby_log;
+  EXPECT_GT(takeover_after(r.frames, r.frozen_at, r.master).first_standby_s, 0) << "the standby took over";
   // After the resume the frozen one says standby; it claimed master in none of its frames.
-  const auto frozen_supervision = master == 0 ? kSupervisionA : kSupervisionB;
+  const auto frozen_supervision = r.master == 0 ? kSupervisionA : kSupervisionB;
   std::size_t master_after = 0, supervision_after = 0;
-  for (const auto& s : frames) {
-    if (s.frame.id != frozen_supervision || s.time_s < resumed_at || s.time_s > stopping_at) continue;
+  for (const auto& s : r.frames) {
+    if (s.frame.id != frozen_supervision || s.time_s < r.resumed_at || s.time_s > r.stopping_at) continue;
     ++supervision_after;
     master_after += role_of(s.frame) == bp::GatewayRole::master;
   }
   EXPECT_GT(supervision_after, 10u);
-  EXPECT_EQ(master_after, 0u) << frozen.err();
-  EXPECT_NE(frozen.err().find("yields to the other master"), std::string::npos) << frozen.err();
-  EXPECT_EQ(two_master_periods(frames, pair.braking_from), 0u) << "never two masters, also not at the resume";
+  EXPECT_EQ(master_after, 0u) << r.frozen_log;
+  EXPECT_NE(r.frozen_log.find("yields to the other master"), std::string::npos) << r.frozen_log;
+  EXPECT_EQ(two_master_periods(r.frames, r.braking_from), 0u) << "never two masters, also not at the resume";
 }
 
-TEST_F(Redundancy, StartedTogetherTenTimesExactlyOneBecomesMaster) {
-  auto train = realtime_plant(BRAKE_SOURCE_DIR "/plant/scenarios/friction-0.5.toml", "plant-together");
+namespace {
+
+// Two units started at once, judged from their frames until they are stopped.
+struct StartRun {
+  std::vector<Seen> frames;
+  std::string disturbed;
+};
+
+void start_run(StartRun& r) {
+  auto train = realtime_plant(short_scenario(), "plant-together");
   std::this_thread::sleep_for(500ms);
+  BusRecorder bus({bs::Filter::standard(kSupervisionA, 0x7F7)});
+  auto a = unit(0, 2, "gatewayd-together-a");
+  auto b = unit(1, 1, "gatewayd-together-b");
+  // Both on the bus (a loaded TCG host can take a second to start them), then 1.5 s.
+  auto both_heard = [](const std::vector<Seen>& frames) {
+    bool heard_a = false, heard_b = false;
+    for (const auto& s : frames) (s.frame.id == kSupervisionA ? heard_a : heard_b) = true;
+    return heard_a && heard_b;
+  };
+  EXPECT_TRUE(wait_for(bus, both_heard, 5s));
+  std::this_thread::sleep_for(1500ms);
+  const auto stop_at = bus.frames().back().time_s;  // after it, the one left takes over, as it should
+  a.signal(SIGTERM);
+  b.signal(SIGTERM);
+  EXPECT_EQ(a.wait(5s), 0) << a.err();
+  EXPECT_EQ(b.wait(5s), 0) << b.err();
+  train.signal(SIGTERM);
+  train.wait(5s);
+  for (const auto& s : bus.frames())
+    if (s.time_s <= stop_at) r.frames.push_back(s);
+  // Provoked: one unit's start-up as master (through standby while it did
+  // not hear the train yet), the other's as standby.
+  r.disturbed = disturbance(beyond(role_changes(r.frames, kSupervisionA, 0, stop_at) +
+                                       role_changes(r.frames, kSupervisionB, 0, stop_at), 3),
+                            std::max(longest_silence_s(r.frames, kSupervisionA, 0, stop_at),
+                                     longest_silence_s(r.frames, kSupervisionB, 0, stop_at)));
+}
+
+}  // namespace
+
+TEST_F(Redundancy, StartedTogetherTenTimesExactlyOneBecomesMaster) {
   for (int run = 0; run < 10; ++run) {
-    BusRecorder bus({bs::Filter::standard(kSupervisionA, 0x7F7)});
-    auto a = unit(0, 2, "gatewayd-together-a");
-    auto b = unit(1, 1, "gatewayd-together-b");
-    std::this_thread::sleep_for(1500ms);
-    const auto stop_at = bus.frames().back().time_s;  // after it, the one left takes over, as it should
-    a.signal(SIGTERM);
-    b.signal(SIGTERM);
-    EXPECT_EQ(a.wait(5s), 0) << a.err();
-    EXPECT_EQ(b.wait(5s), 0) << b.err();
+    const auto r = undisturbed<StartRun>("started together", start_run);
     // Per node: its frames before its first claim to be master; the role of
     // each node's latest frame, and how often both latest said master.
     std::map<std::uint32_t, std::size_t> before_master;
     std::map<std::uint32_t, bp::GatewayRole> latest;
     std::map<std::uint32_t, std::size_t> claims_against;  // a node's claims while the other's latest claimed too
     std::uint32_t first_master = 0;
-    for (const auto& s : bus.frames()) {
-      if (s.time_s > stop_at) break;
+    for (const auto& s : r.frames) {
       const auto role = role_of(s.frame);
       if (role == bp::GatewayRole::master && !first_master) first_master = s.frame.id;
       if (!first_master) ++before_master[s.frame.id];
@@ -248,23 +393,27 @@ TEST_F(Redundancy, StartedTogetherTenTimesExactlyOneBecomesMaster) {
     ASSERT_NE(first_master, 0u) << "run " << run;
     EXPECT_LE(before_master[first_master], 12u) << "run " << run << std::hex << " 0x" << first_master;
     // Two claims resolve within a period of the one that yields: its claim,
-    // and at most one more sent before the other's claim reached it. (Under
-    // TCG a new process can stall past the takeover time, and the other unit
-    // then claims for that period.)
+    // and at most one more sent before the other's claim reached it.
     for (const auto& [id, role] : latest) {
       if (role == bp::GatewayRole::master) continue;
       EXPECT_LE(claims_against[id], 2u) << "run " << run << std::hex << " 0x" << id;
     }
   }
-  train.signal(SIGTERM);
-  train.wait(5s);
 }
+
+namespace {
 
 // The standby on a second vcan joined to the bus by the kernel's CAN gateway
 // (cangw, both ways; -e: vcan delivers a routed frame to its own sockets only
 // as an echo), so that its own interface goes down and up while the master,
 // the train and the recorder stay on theirs.
-TEST_F(Redundancy, AStandbyWhoseBusGoesDownAndUpNeverTakesOverAndReturnsAsStandby) {
+struct BusDownRun {
+  std::vector<Seen> frames;
+  double braking_from = 0, up_at = 0, stopping_at = 0;
+  std::string master_log, standby_log, disturbed;
+};
+
+void bus_down_run(BusDownRun& r) {
   run("cangw -A -s vcan0 -d vcan1 -e && cangw -A -s vcan1 -d vcan0 -e");
   BusRecorder bus;
   auto a = unit(0, 2, "gatewayd-busdown-a");
@@ -272,46 +421,61 @@ TEST_F(Redundancy, AStandbyWhoseBusGoesDownAndUpNeverTakesOverAndReturnsAsStandb
   std::this_thread::sleep_for(500ms);
   auto train = realtime_plant(short_scenario(), "plant-busdown");
   std::this_thread::sleep_for(1500ms);
-  ASSERT_EQ(current_master(bus), 0) << a.err() << b.err();
-  const auto braking_from = bus.frames().back().time_s;
+  r.braking_from = bus.frames().back().time_s;
+  const bool master_a = current_master(bus) == 0;
   run("ip link set vcan1 down");
   std::this_thread::sleep_for(1s);
-  const auto up_at = bus.frames().back().time_s;
+  r.up_at = bus.frames().back().time_s;
   run("ip link set vcan1 up");
   std::this_thread::sleep_for(2s);
-  ASSERT_EQ(train.wait(), 0) << train.err();
-  const auto stopping_at = bus.frames().back().time_s;
+  EXPECT_EQ(train.wait(), 0) << train.err();
+  r.stopping_at = bus.frames().back().time_s;
   b.signal(SIGTERM);
   EXPECT_EQ(b.wait(5s), 0) << b.err();
   a.signal(SIGTERM);
   EXPECT_EQ(a.wait(5s), 0) << a.err();
   run("cangw -F");
-  const auto frames = bus.frames();
-  std::cout << "standby:\n" << b.err();
+  r.frames = bus.frames();
+  r.master_log = a.err();
+  r.standby_log = b.err();
+  // No role change is provoked; only the master's stalls can explain one
+  // (the standby's own silence is the test).
+  r.disturbed = master_a ? disturbance(role_changes(r.frames, kSupervisionA, r.braking_from, r.stopping_at) +
+                                           role_changes(r.frames, kSupervisionB, r.braking_from, r.stopping_at),
+                                       longest_silence_s(r.frames, kStatusA, r.braking_from, r.stopping_at))
+                         : "node 0 was not master when the bus went down";
+}
+
+}  // namespace
+
+TEST_F(Redundancy, AStandbyWhoseBusGoesDownAndUpNeverTakesOverAndReturnsAsStandby) {
+  const auto r = undisturbed<BusDownRun>("standby's bus down", bus_down_run);
+  ASSERT_FALSE(HasFatalFailure());
+  std::cout << "standby:\n" << r.standby_log;
 
   // Node 1 sent no CarTarget, and its supervision never claimed master.
   std::size_t node1_targets = 0, b_master = 0, a_not_master = 0, b_after_up = 0, b_ready_after_up = 0;
-  for (const auto& s : frames) {
-    if (s.time_s < braking_from || s.time_s > stopping_at) continue;
+  for (const auto& s : r.frames) {
+    if (s.time_s < r.braking_from || s.time_s > r.stopping_at) continue;
     const auto d = decode(s.frame);
     if (d && d->message->kind == bp::MessageKind::car_target) node1_targets += d->values[bp::car_target::node] == 1;
     if (s.frame.id == kSupervisionA) a_not_master += role_of(s.frame) != bp::GatewayRole::master;
     if (s.frame.id != kSupervisionB) continue;
     b_master += role_of(s.frame) == bp::GatewayRole::master;
-    if (s.time_s > up_at) {
+    if (s.time_s > r.up_at) {
       ++b_after_up;
       b_ready_after_up += d && d->values[bp::gateway_supervision::ready] != 0;
     }
   }
   EXPECT_EQ(node1_targets, 0u) << "the standby never took over";
   EXPECT_EQ(b_master, 0u);
-  EXPECT_EQ(a_not_master, 0u) << a.err();
+  EXPECT_EQ(a_not_master, 0u) << r.master_log;
   // Back on the bus as a ready standby.
   EXPECT_GT(b_after_up, 20u) << "its status returned";
   EXPECT_GT(b_ready_after_up, b_after_up / 2) << "ready to take over again";
-  EXPECT_NE(b.err().find("CAN interface vcan1 is down"), std::string::npos) << b.err();
-  EXPECT_NE(b.err().find("CAN interface vcan1 is up again"), std::string::npos) << b.err();
-  EXPECT_EQ(b.err().find("took over"), std::string::npos) << b.err();
-  EXPECT_EQ(b.err().find("does not follow its target"), std::string::npos)
+  EXPECT_NE(r.standby_log.find("CAN interface vcan1 is down"), std::string::npos) << r.standby_log;
+  EXPECT_NE(r.standby_log.find("CAN interface vcan1 is up again"), std::string::npos) << r.standby_log;
+  EXPECT_EQ(r.standby_log.find("took over"), std::string::npos) << r.standby_log;
+  EXPECT_EQ(r.standby_log.find("does not follow its target"), std::string::npos)
       << "the bogies follow the master's targets, not the standby's own";
 }

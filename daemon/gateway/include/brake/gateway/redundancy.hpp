@@ -11,9 +11,9 @@
 //               for the takeover time, while the train is heard every period;
 //               own inputs fresh for as long; a ready standby of higher
 //               priority first)--> master
-//   master    --(a master of higher priority heard, or any master after this
-//               unit could not act for the takeover time itself: frozen, or
-//               its inputs or bus gone)--> standby
+//   master    --(a master of higher priority heard for a takeover time, or
+//               any master after this unit could not act for the takeover
+//               time itself: frozen, or its inputs or bus gone)--> standby
 // A unit whose inputs or bus are gone never becomes master.
 #include <cstdint>
 #include <limits>
@@ -42,7 +42,7 @@ class Redundancy {
   // A CarTarget on the bus: another unit sent it.
   void car_target_seen(double now_s) noexcept;
   // An input frame of the train accepted: the bus is alive for this unit.
-  void train_heard(double now_s) noexcept { train_s_ = now_s; }
+  void train_heard() noexcept;
   // A GatewaySupervision of another unit; `ready`: it could be master.
   void supervision_seen(std::uint8_t node, Role role, std::uint8_t priority, bool ready, double now_s) noexcept;
   // The other unit's last GatewayStatus says offline (it was stopped): no
@@ -68,8 +68,9 @@ class Redundancy {
   static constexpr double kForeignLatchS = 1.0;
   bool partner_heard(double now_s) const noexcept { return now_s - partner_s_ <= window_s_; }
   bool partner_claims_master(double now_s) const noexcept { return now_s - partner_master_s_ <= window_s_; }
-  double master_last_s() const noexcept { return partner_master_s_ > car_target_s_ ? partner_master_s_ : car_target_s_; }
-  double master_silent_s(double now_s) const noexcept { return now_s - master_last_s(); }
+  double master_silent_s(double now_s) const noexcept {
+    return now_s - (partner_master_s_ > car_target_s_ ? partner_master_s_ : car_target_s_);
+  }
   bool master_heard(double now_s) const noexcept { return master_silent_s(now_s) <= window_s_; }
   // `since` is at least a takeover time ago (half a period of jitter allowed).
   bool lasted(double since_s, double now_s) const noexcept {
@@ -88,6 +89,7 @@ class Redundancy {
   double last_step_s_ = kNever;
 
   double partner_s_ = kNever;         // its last supervision
+  double partner_back_s_ = kNever;    // its first after a silence longer than the takeover time
   double partner_master_s_ = kNever;  // its last claim to be master
   bool master_seen_ = false;          // there was one: a takeover continues from it
   Role partner_role_ = Role::single;
@@ -98,9 +100,19 @@ class Redundancy {
   bool displaced_ = false;            // a master that could not act for a takeover time
   double partner_unready_since_s_ = kNever;
   double car_target_s_ = kNever;      // the last CarTarget not sent by this unit
-  double train_s_ = kNever;           // the last input frame of the train
-  // Periods in which the train was heard after the master's last frame.
-  unsigned train_periods_after_master_ = 0;
+  // Periods in which the train was heard since an event of the master:
+  // proof that a silence or a complaint of the master is not this unit's own.
+  struct TrainHeard {
+    bool heard = false;  // in this period, so far
+    unsigned periods = 0;
+    void reset() noexcept { heard = false, periods = 0; }
+    void period_ended() noexcept {
+      periods += heard;
+      heard = false;
+    }
+  };
+  TrainHeard after_master_;          // since the master's last frame
+  TrainHeard while_master_unready_;  // since the master last said it is ready
   double unclaimed_target_s_ = kNever;  // a CarTarget with no master claim yet
 
   double foreign_s_ = kNever;
