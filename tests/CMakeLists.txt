@@ -42,9 +42,7 @@ endfunction()
 add_system_vcan_test(system_vcan vcan/system_test.cpp)
 add_system_vcan_test(fault_injection_vcan vcan/fault_injection_test.cpp)
 add_system_vcan_test(uds_vcan vcan/uds_test.cpp --gtest_filter=-*Flood*)
-# One CPU: with two vCPUs on two host cores TCG stalls a unit past the 20 ms
-# takeover time several times a minute; with one, the guest's priorities decide.
-add_system_vcan_test(redundancy_vcan vcan/redundancy_test.cpp IFACES vcan0,vcan1 CPUS 1)
+add_system_vcan_test(redundancy_vcan vcan/redundancy_test.cpp IFACES vcan0,vcan1)
 # The flood on one CPU, where the guest's priorities alone decide what runs.
 add_vcan_test(NAME uds_flood_vcan COMMAND $<TARGET_FILE:uds_vcan_tests> --gtest_filter=*Flood* TIMEOUT 300 CPUS 1)
 

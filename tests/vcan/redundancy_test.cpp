@@ -114,7 +114,7 @@ struct BrakingPair {
         b(unit(1, 1, "gatewayd-" + name + "-b")),
         train((std::this_thread::sleep_for(500ms), realtime_plant(short_scenario(), "plant-" + name))) {
     std::this_thread::sleep_for(1s);
-    braking_from = bus.frames().back().time_s;
+    braking_from = bus_time_now_s();
   }
 };
 
@@ -197,7 +197,7 @@ void kill_run(KillRun& r) {
   ASSERT_GE(r.master, 0) << a.err() << b.err();
   auto& killed = r.master == 0 ? a : b;
   auto& standby = r.master == 0 ? b : a;
-  r.killed_at = pair.bus.frames().back().time_s;
+  r.killed_at = bus_time_now_s();
   killed.signal(SIGKILL);
   killed.wait(2s);
   ASSERT_EQ(train.wait(), 0) << train.err();
@@ -279,14 +279,14 @@ void frozen_run(FrozenRun& r) {
   ASSERT_GE(r.master, 0) << a.err() << b.err();
   auto& frozen = r.master == 0 ? a : b;
   auto& standby = r.master == 0 ? b : a;
-  r.frozen_at = pair.bus.frames().back().time_s;
+  r.frozen_at = bus_time_now_s();
   frozen.signal(SIGSTOP);
   std::this_thread::sleep_for(1s);
   frozen.signal(SIGCONT);
-  r.resumed_at = pair.bus.frames().back().time_s;
+  r.resumed_at = bus_time_now_s();
   std::this_thread::sleep_for(1s);
   ASSERT_EQ(train.wait(), 0) << train.err();
-  r.stopping_at = pair.bus.frames().back().time_s;
+  r.stopping_at = bus_time_now_s();
   // The resumed one first: a master stopped on purpose hands over to the standby.
   frozen.signal(SIGTERM);
   EXPECT_EQ(frozen.wait(5s), 0) << frozen.err();
@@ -368,7 +368,7 @@ void start_run(StartRun& r) {
   };
   EXPECT_TRUE(wait_for(bus, both_heard, 5s));
   std::this_thread::sleep_for(1500ms);
-  const auto stop_at = bus.frames().back().time_s;  // after it, the one left takes over, as it should
+  const auto stop_at = bus_time_now_s();  // after it, the one left takes over, as it should
   a.signal(SIGTERM);
   b.signal(SIGTERM);
   EXPECT_EQ(a.wait(5s), 0) << a.err();
@@ -441,15 +441,15 @@ void bus_down_run(BusDownRun& r) {
   std::this_thread::sleep_for(500ms);
   auto train = realtime_plant(short_scenario(), "plant-busdown");
   std::this_thread::sleep_for(1500ms);
-  r.braking_from = bus.frames().back().time_s;
+  r.braking_from = bus_time_now_s();
   const bool master_a = current_master(bus) == 0;
   run("ip link set vcan1 down");
   std::this_thread::sleep_for(1s);
-  r.up_at = bus.frames().back().time_s;
+  r.up_at = bus_time_now_s();
   run("ip link set vcan1 up");
   std::this_thread::sleep_for(2s);
   EXPECT_EQ(train.wait(), 0) << train.err();
-  r.stopping_at = bus.frames().back().time_s;
+  r.stopping_at = bus_time_now_s();
   b.signal(SIGTERM);
   EXPECT_EQ(b.wait(5s), 0) << b.err();
   a.signal(SIGTERM);

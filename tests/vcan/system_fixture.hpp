@@ -3,6 +3,8 @@
 // every frame on the bus, decoding. Run inside tests/vm/run-in-vm.
 #include <gtest/gtest.h>
 #include <poll.h>
+#include <sys/socket.h>
+#include <time.h>
 
 #include <atomic>
 #include <cmath>
@@ -86,11 +88,25 @@ struct Seen {
   bp::Frame frame;
 };
 
-// Every frame on the bus (or those that pass `filters`), with its kernel receive time.
+// Now, on the clock of the kernel's receive times (CLOCK_REALTIME): when the
+// test acts, as against what the recorder has read so far, which lags on a
+// busy guest.
+inline double bus_time_now_s() {
+  timespec t{};
+  clock_gettime(CLOCK_REALTIME, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// Every frame on the bus (or those that pass `filters`), with its kernel
+// receive time. 4 MiB of receive buffer: a recorder starved by a busy guest
+// must not drop frames, which would look like silences of the units.
 class BusRecorder {
  public:
-  explicit BusRecorder(std::vector<bs::Filter> filters = {})
-      : socket_(kIface, filters, 0), thread_([this] { loop(); }) {}
+  explicit BusRecorder(std::vector<bs::Filter> filters = {}) : socket_(kIface, filters, 0) {
+    const int bytes = 4 << 20;
+    setsockopt(socket_.native_handle(), SOL_SOCKET, SO_RCVBUFFORCE, &bytes, sizeof bytes);
+    thread_ = std::thread([this] { loop(); });
+  }
   ~BusRecorder() {
     stop_ = true;
     thread_.join();
