@@ -343,7 +343,12 @@ void Controller::blend(const Inputs& in, double target_force, const Masses& m, d
     // asked now for what ED will not give at the speed the train reaches by
     // the time EP arrives, and ED fills what EP has achieved meanwhile: the
     // lower of the measured pressure and the cylinder's model of what was
-    // sent, so that a transducer reading high cannot hold ED back.
+    // sent, so that a transducer reading high cannot hold ED back. EP also
+    // fills what ED has not achieved of its request yet (its ramp, a trip),
+    // but that share does not take ED's request away, or EP would keep it
+    // and ED's regeneration be lost. EP that is releasing more slowly than
+    // asked (a tenth of the demand over its request) is taken off ED's
+    // request: ED is the fast actuator in both directions.
     const double later = std::max(0.0, speed - target_decel_ * cylinder_lead_s_);
     double capability_later = 0, ep_achieved = 0;
     for (std::size_t c = 0; c < t.car_count; ++c)
@@ -353,8 +358,16 @@ void Controller::blend(const Inputs& in, double target_force, const Masses& m, d
         ep_achieved += bogie_force_n(t.brake, bogie_friction(b),
                                      std::min(finite_or(in.bogies[b].cylinder_pressure_pa, 0.0),
                                               bogie_supervision_.expected_pa(b)));
-    ep_total = std::max(0.0, target_force - std::min(target_force, capability_later));
-    ed_total = std::min(capability_total, std::max(0.0, target_force - ep_achieved));
+    // What ED was asked for last period and has not achieved, beyond a tenth
+    // of it (its feedback's noise and gain error, not a lag worth EP's valves).
+    double ed_requested = 0;
+    for (std::size_t c = 0; c < t.car_count; ++c) ed_requested += out_.ed_request_n[c];
+    const double ed_lagging = std::max(0.0, 0.9 * ed_requested - achieved_total);
+    const double ep_planned = std::max(0.0, target_force - std::min(target_force, capability_later));
+    ep_total = std::min(target_force, ep_planned + ed_lagging);
+    const bool ep_releasing = ep_achieved > ep_total + 0.1 * target_force;
+    ed_total = std::min(capability_total,
+                        std::max(0.0, target_force - (ep_releasing ? ep_achieved : std::min(ep_achieved, ep_planned))));
   }
   for (std::size_t c = 0; c < kMaxCars; ++c)
     out_.ed_request_n[c] = capability_total > 0 ? ed_total * capability[c] / capability_total : 0.0;

@@ -11,9 +11,10 @@ GainDisturbanceEstimator::GainDisturbanceEstimator(const GainDisturbanceConfig& 
 }
 
 void GainDisturbanceEstimator::reset(double speed_mps, double nominal_decel_mps2) noexcept {
-  x_ << 1.0, 0.0;
-  p_ = Eigen::Vector2d(c_.initial_gain_sd * c_.initial_gain_sd,
-                       c_.initial_disturbance_sd_mps2 * c_.initial_disturbance_sd_mps2)
+  x_ << 1.0, 0.0, 0.0;
+  p_ = Eigen::Vector3d(c_.initial_gain_sd * c_.initial_gain_sd,
+                       c_.initial_disturbance_sd_mps2 * c_.initial_disturbance_sd_mps2,
+                       c_.initial_start_sd_mps2 * c_.initial_start_sd_mps2)
            .asDiagonal();
   speed_filtered_ = speed_mps;
   nominal_filtered_ = 0;
@@ -36,12 +37,12 @@ void GainDisturbanceEstimator::update(double speed_mps, double nominal_decel_mps
   p_(1, 1) += c_.disturbance_walk_mps2_per_sqrt_s * c_.disturbance_walk_mps2_per_sqrt_s * dt_s;
   if (!learn) return;
   const double y = (speed_filtered_ - speed_mps) * g / ((1 - g) * dt_s);
-  const Eigen::RowVector2d h(nominal_filtered_, disturbance_regressor_);
+  const Eigen::RowVector3d h(nominal_filtered_, disturbance_regressor_, 1 - disturbance_regressor_);
   // Correct with this period's filtered deceleration.
   const double s = (h * p_ * h.transpose())(0, 0) + c_.measurement_sd_mps2 * c_.measurement_sd_mps2;
-  const Eigen::Vector2d k = p_ * h.transpose() / s;
+  const Eigen::Vector3d k = p_ * h.transpose() / s;
   x_ += k * (y - (h * x_)(0, 0));
-  p_ = (Eigen::Matrix2d::Identity() - k * h) * p_;
+  p_ = (Eigen::Matrix3d::Identity() - k * h) * p_;
   p_ = 0.5 * (p_ + p_.transpose());  // keep it symmetric against rounding
 }
 
@@ -53,7 +54,7 @@ GainDisturbance GainDisturbanceEstimator::bounded(double gain_lo, double gain_hi
 double GainDisturbanceEstimator::command_sd(double target_mps2) const noexcept {
   const double k = x_(0);
   const Eigen::RowVector2d j(-(target_mps2 - x_(1)) / (k * k), -1 / k);
-  return std::sqrt(std::max(0.0, (j * p_ * j.transpose())(0, 0)));
+  return std::sqrt(std::max(0.0, (j * covariance() * j.transpose())(0, 0)));
 }
 
 }  // namespace brake::control

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "brake/runtime/alloc_counter.hpp"
+#include "brake/control/brake_force.hpp"
 #include "brake/control/controller.hpp"
 
 namespace bc = brake::control;
@@ -457,4 +458,63 @@ TEST(Controller, TheHoldingBrakeWaitsForASpeedAndHoldsOnlyBelowItsSpeed) {
   for (int k = 0; k < 200; ++k) loop.advance(controller.step(loop.inputs()));
   for (std::size_t b = 0; b < 4; ++b) EXPECT_GT(controller.outputs().target_pressure_pa[b], 150e3) << b;
   EXPECT_TRUE(controller.outputs().status.holding_brake);
+}
+
+// The adaptive mode's hand-over, on a blended ATO stop at 54 km/h where ED
+// alone can give the demand. While ED has not achieved its request (a slow
+// ramp), EP fills the gap, and that fill does not take ED's request away (or
+// EP would keep the brake and the regeneration be lost); once ED is there,
+// ED takes up the EP that releases more slowly than asked: the train brakes
+// neither short while ED ramps nor long while EP releases.
+TEST(Controller, AdaptiveBlendingFillsEdsRampWithEpWithoutGivingEpEdsShare) {
+  PointMassLoop loop;
+  loop.config.control.mode = bc::Mode::adaptive;
+  loop.speed = 15;
+  loop.command = {.demand = bc::Demand::ato, .service_level = 0, .ato_target_mps2 = 0.3, .emergency_traction = false,
+                  .valid = true};
+  bc::Controller controller(loop.config);
+  const auto& t = loop.config.train;
+  const double spring_pa = t.brake.spring_force_n / t.brake.cylinder_area_m2;
+  auto ep_force = [&] {
+    double f = 0;
+    for (std::size_t b = 0; b < t.bogie_count(); ++b)
+      f += bc::bogie_force_n(t.brake, t.cars[b / 2].motor ? t.brake.preset_friction_motor : t.brake.preset_friction_trailer,
+                             loop.pressure[b]);
+    return f;
+  };
+  std::array<double, bc::kMaxCars> ed_achieved{};
+  auto step = [&] {
+    auto in = loop.inputs();
+    for (std::size_t c = 0; c < t.car_count; ++c)
+      if (t.cars[c].motor) in.ed[c] = {ed_achieved[c], t.ed_capability_per_motor_car(loop.speed), false, true};
+    const auto& out = controller.step(in);
+    double ed = 0;
+    for (double f : ed_achieved) ed += f;
+    loop.advance(out);
+    loop.speed -= ed / loop.mass_equivalent() * loop.config.control.period_s;
+    return out;
+  };
+  auto ed_request = [](const bc::Outputs& out) {
+    double f = 0;
+    for (double r : out.ed_request_n) f += r;
+    return f;
+  };
+  // ED achieves nothing for 1.5 s: EP fills, ED's request stays the whole demand.
+  bc::Outputs out;
+  while (loop.time < 1.5) out = step();
+  const double demand = out.status.target_force_n;
+  EXPECT_GT(ep_force(), 0.8 * demand);
+  EXPECT_GT(out.target_pressure_pa[0], spring_pa + 100e3);
+  EXPECT_GT(ed_request(out), 0.95 * demand);
+  // ED achieves its request from now on: EP releases, and ED does not add to what EP still gives.
+  double worst_over = 0;
+  while (loop.time < 5) {
+    for (std::size_t c = 0; c < t.car_count; ++c) ed_achieved[c] = out.ed_request_n[c];
+    out = step();
+    worst_over = std::max(worst_over, ed_request(out) + ep_force() - out.status.target_force_n);
+  }
+  // Not nil: these point-mass cylinders release faster than the gateway's model of them.
+  EXPECT_LT(worst_over, 0.25 * demand);
+  EXPECT_LT(ep_force(), 0.05 * demand);
+  EXPECT_GT(ed_request(out), 0.95 * out.status.target_force_n);
 }

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include <cmath>
+#include <cstdio>
 
 #include "brake/control/gain_disturbance_estimator.hpp"
 #include "brake/plant/gaussian_noise.hpp"
@@ -60,6 +61,43 @@ TEST(GainDisturbanceEstimator, SpeedNoiseMovesTheEstimateLittle) {
     const auto r = estimate(0.75, 0.1, 6, 0.003, seed);
     EXPECT_NEAR(r.gain, 0.75, 0.03) << seed;
     EXPECT_NEAR(r.disturbance, 0.1, 0.03) << seed;
+  }
+}
+
+// The filter starts from one speed sample. A sample 2 cm/s off (a phonic
+// wheel's jitter) fades through the filter as exp(-lambda t); read as a
+// disturbance while d's regressor is still small, it made d -0.7 m/s^2 in the
+// first 0.1 s of a fleet train's stop and the correction take force away
+// during the build-up. As a start term of its own it moves d little.
+// How far d strays from the truth in the first 3 s of a build-up on a downhill
+// line (k = 1, d = -0.1) when the first speed sample is off by `offset_mps`.
+double disturbance_stray(const bc::GainDisturbanceConfig& config, double offset_mps, bc::GainDisturbance& end) {
+  bc::GainDisturbanceEstimator e(config, kDt);
+  double v = 30, t = 0;
+  e.reset(v + offset_mps, 0);
+  double worst = 0;
+  while (t < 3) {
+    const double u0 = build_up(t), u1 = build_up(t + kDt);
+    v -= (0.5 * (u0 + u1) - 0.1) * kDt;
+    t += kDt;
+    e.update(v, u1, kDt);
+    worst = std::max(worst, std::abs(e.disturbance_mps2() + 0.1));
+  }
+  end = {e.gain(), e.disturbance_mps2()};
+  return worst;
+}
+
+TEST(GainDisturbanceEstimator, AnOffFirstSpeedSampleDoesNotPassForADisturbance) {
+  bc::GainDisturbanceConfig without_start;
+  without_start.initial_start_sd_mps2 = 1e-9;  // the start term left out: a filter of k and d alone
+  for (const double offset_mps : {-0.02, 0.02}) {
+    bc::GainDisturbance end, end_without;
+    const double stray = disturbance_stray(bc::GainDisturbanceConfig{}, offset_mps, end);
+    const double stray_without = disturbance_stray(without_start, offset_mps, end_without);
+    std::printf("offset %+.2f m/s: d strays %.3f, without the start term %.3f\n", offset_mps, stray, stray_without);
+    EXPECT_LT(stray, 0.5 * stray_without) << offset_mps;
+    EXPECT_NEAR(end.gain, 1.0, 0.03) << offset_mps;
+    EXPECT_NEAR(end.disturbance_mps2, -0.1, 0.03) << offset_mps;
   }
 }
 

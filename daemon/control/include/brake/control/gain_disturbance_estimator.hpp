@@ -10,7 +10,12 @@
 // Eq. 9 does), which makes d enter through 1 - exp(-lambda t):
 //   y = lambda (v_f - v) = k * u_f + d * (1 - exp(-lambda t)).
 // k and d are random walks: k slow (friction with speed), d faster (a
-// gradient that changes). Eigen's fixed-size matrices: no heap. Pure.
+// gradient that changes). The filter starts from one noisy speed sample, and
+// the train's deceleration before the brake is not known: that start fades
+// as exp(-lambda t) and is a third, nuisance state c,
+//   y = k * u_f + d * (1 - exp(-lambda t)) + c * exp(-lambda t),
+// so that it cannot pass for a disturbance while d's regressor is still small.
+// Eigen's fixed-size matrices: no heap. Pure.
 #include <Eigen/Core>
 
 namespace brake::control {
@@ -22,6 +27,7 @@ struct GainDisturbanceConfig {
   double measurement_sd_mps2 = 0.02; // speed noise through the filter, correlated: an honest bound
   double initial_gain_sd = 0.3;
   double initial_disturbance_sd_mps2 = 0.3;
+  double initial_start_sd_mps2 = 0.1;  // c: one speed sample's noise through lambda, the deceleration before
 };
 
 // An estimate of k and d, and the nominal deceleration that gives a target by it.
@@ -42,7 +48,7 @@ class GainDisturbanceEstimator {
 
   double gain() const noexcept { return x_(0); }
   double disturbance_mps2() const noexcept { return x_(1); }
-  const Eigen::Matrix2d& covariance() const noexcept { return p_; }
+  Eigen::Matrix2d covariance() const noexcept { return p_.topLeftCorner<2, 2>(); }
   // The estimate within bounds it may be believed in (a failed sensor cannot make k tiny).
   GainDisturbance bounded(double gain_lo, double gain_hi, double disturbance_limit_mps2) const noexcept;
   // The standard deviation of the nominal deceleration that gives `target` by the estimate.
@@ -50,8 +56,8 @@ class GainDisturbanceEstimator {
 
  private:
   GainDisturbanceConfig c_;
-  Eigen::Vector2d x_;
-  Eigen::Matrix2d p_;
+  Eigen::Vector3d x_;  // k, d, c
+  Eigen::Matrix3d p_;
   double speed_filtered_ = 0, nominal_filtered_ = 0;
   double last_nominal_ = 0;           // the speed's change over a period is the mean u over it
   double disturbance_regressor_ = 0;  // 1 - exp(-lambda t): how much of d the filter has let through
