@@ -16,6 +16,8 @@ using namespace std::chrono_literals;
 namespace {
 
 constexpr std::uint32_t kStatusA = 0x500, kStatusB = 0x508, kSupervisionA = 0x502, kSupervisionB = 0x50A;
+std::uint32_t status_of(int node) { return node == 0 ? kStatusA : kStatusB; }
+std::uint32_t supervision_of(int node) { return node == 0 ? kSupervisionA : kSupervisionB; }
 
 // The shipped configuration as one of the two units.
 std::string unit_config(int node, int priority) {
@@ -51,7 +53,7 @@ struct Takeover {
 
 Takeover takeover_after(const std::vector<Seen>& frames, double after_s, int master = 0) {
   const double standby = 1 - master;
-  const auto standby_status = master == 0 ? kStatusB : kStatusA;
+  const auto standby_status = status_of(1 - master);
   Takeover t;
   auto put = [](std::array<double, bp::kMaxBogies>& into, const bp::Decoded& d) {
     into[bp::bogie_instance(d.instance, 0)] = d.values[bp::car_target::bogie1_target_pressure];
@@ -172,8 +174,6 @@ Run undisturbed(const char* what, Attempt attempt) {
   return r;
 }
 
-std::uint32_t status_of(int node) { return node == 0 ? kStatusA : kStatusB; }
-std::uint32_t supervision_of(int node) { return node == 0 ? kSupervisionA : kSupervisionB; }
 
 class Redundancy : public System {};
 
@@ -315,7 +315,7 @@ TEST_F(Redundancy, AMasterFrozenForASecondYieldsWhenItResumesAndNoPeriodHasTwoMa
   std::cout << "frozen:\n" << r.frozen_log << "standby:\n" << r.standby_log;
   EXPECT_GT(takeover_after(r.frames, r.frozen_at, r.master).first_standby_s, 0) << "the standby took over";
   // After the resume the frozen one says standby; it claimed master in none of its frames.
-  const auto frozen_supervision = r.master == 0 ? kSupervisionA : kSupervisionB;
+  const auto frozen_supervision = supervision_of(r.master);
   std::size_t master_after = 0, supervision_after = 0;
   for (const auto& s : r.frames) {
     if (s.frame.id != frozen_supervision || s.time_s < r.resumed_at || s.time_s > r.stopping_at) continue;

@@ -8,7 +8,8 @@
 //   listening --(listen time over, no master heard, no higher priority listening)--> master
 //   listening --(a master, or a higher-priority unit, heard)--> standby
 //   standby   --(no master frame, or a master that says it lost its inputs,
-//               for the takeover time, while the train is heard every period;
+//               for the takeover time, the train heard in as many periods
+//               after the master's last frame;
 //               own inputs fresh for as long; a ready standby of higher
 //               priority first)--> master
 //   master    --(a master of higher priority heard for a takeover time, or
