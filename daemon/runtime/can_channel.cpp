@@ -1,6 +1,7 @@
 #include "brake/runtime/can_channel.hpp"
 
 #include <cerrno>
+#include <new>
 #include <system_error>
 
 namespace brake::runtime {
@@ -26,14 +27,33 @@ void CanChannel::start(FrameHandler on_frame) {
   wait();
 }
 
+void* CanChannel::WaitMemory::allocate(std::size_t size) {
+  if (!used_ && size <= sizeof storage_) {
+    used_ = true;
+    return storage_;
+  }
+  return ::operator new(size);  // a second wait: not this class's use
+}
+
+void CanChannel::WaitMemory::deallocate(void* p) noexcept {
+  if (p == storage_) used_ = false;
+  else ::operator delete(p);
+}
+
+struct CanChannel::WaitHandler {
+  CanChannel* channel;
+  using allocator_type = WaitAllocator<WaitHandler>;
+  allocator_type get_allocator() const noexcept { return allocator_type(&channel->wait_memory_); }
+  void operator()(const boost::system::error_code& error) const {
+    if (error) return;  // cancelled: closed or shutting down
+    channel->drain();
+    channel->wait();
+  }
+};
+
 void CanChannel::wait() {
   if (!descriptor_) return;
-  descriptor_->async_wait(boost::asio::posix::stream_descriptor::wait_read,
-                          [this](const boost::system::error_code& error) {
-                            if (error) return;  // cancelled: closed or shutting down
-                            drain();
-                            wait();
-                          });
+  descriptor_->async_wait(boost::asio::posix::stream_descriptor::wait_read, WaitHandler{this});
 }
 
 void CanChannel::drain() noexcept {

@@ -184,11 +184,12 @@ TEST_F(FaultInjection, TheInterfaceDownAndUpThreeTimesIsSurvivedInProcess) {
   EXPECT_EQ(health(h.back(), bp::gateway_health::restarts), 3);
   EXPECT_FALSE(flag(h.back(), bp::fault_interface_down));
   // While the interface is down the daemon tries to reopen every 100 ms, and
-  // those tries allocate nothing (they made 71 allocations here before the
-  // socket's filters and the channel's socket left the heap). One per
-  // reopening remains, not yet traced.
+  // neither those tries nor the reopenings allocate (71 allocations here
+  // before the socket's filters and the channel's socket left the heap, then
+  // one per reopening until the socket's wait got memory of its own).
   EXPECT_EQ(exit_count(gw_->err(), "socket reopenings"), 3u);
-  EXPECT_LE(exit_count(gw_->err(), "heap allocations in the running loop:"), 3u) << gw_->err();
+  ASSERT_NE(gw_->err().find("heap allocations in the running loop:"), std::string::npos) << gw_->err();
+  EXPECT_EQ(exit_count(gw_->err(), "heap allocations in the running loop:"), 0u) << gw_->err();
 }
 
 TEST_F(FaultInjection, AFrozenPlantIsReportedStaleAndControlResumesWhenItThaws) {

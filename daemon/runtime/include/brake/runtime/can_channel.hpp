@@ -5,6 +5,7 @@
 // process restarting. Sends never block: a full queue drops the frame.
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/posix/stream_descriptor.hpp>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -43,6 +44,33 @@ class CanChannel {
   int last_errno() const noexcept { return last_errno_; }
 
  private:
+  // The memory of the one wait that is ever outstanding on the socket. Asio
+  // otherwise takes it from a per-thread cache of one block that the loop's
+  // timer shares: after a reopening there is one more operation in flight
+  // than blocks, and every reopening cost a heap allocation in the loop.
+  class WaitMemory {
+   public:
+    void* allocate(std::size_t size);
+    void deallocate(void* p) noexcept;
+
+   private:
+    alignas(std::max_align_t) unsigned char storage_[256];
+    bool used_ = false;
+  };
+  template <class T>
+  struct WaitAllocator {
+    using value_type = T;
+    WaitMemory* memory;
+    template <class U>
+    WaitAllocator(const WaitAllocator<U>& other) noexcept : memory(other.memory) {}
+    explicit WaitAllocator(WaitMemory* m) noexcept : memory(m) {}
+    T* allocate(std::size_t n) { return static_cast<T*>(memory->allocate(n * sizeof(T))); }
+    void deallocate(T* p, std::size_t) noexcept { memory->deallocate(p); }
+    template <class U>
+    bool operator==(const WaitAllocator<U>& other) const noexcept { return memory == other.memory; }
+  };
+  struct WaitHandler;
+
   void open();
   void wait();
 
@@ -55,6 +83,7 @@ class CanChannel {
   FrameHandler on_frame_;
   int last_errno_ = 0;
   double last_reopen_try_s_ = -1e300;
+  WaitMemory wait_memory_;
 };
 
 }  // namespace brake::runtime
