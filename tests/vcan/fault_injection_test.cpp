@@ -77,8 +77,7 @@ class FaultInjection : public System {
     frames_ = bus_.frames();
     expect_outputs_within_limits(frames_, skip_from, skip_to);
     expect_control_resumed(frames_);
-    gw_->signal(SIGTERM);
-    EXPECT_EQ(gw_->wait(5s), 0) << gw_->err();
+    EXPECT_EQ(gw_->stop(), 0) << gw_->err();
   }
   BusRecorder bus_;
   std::optional<Process> gw_, train_;

@@ -67,6 +67,11 @@ class Process {
     }
     return -1;
   }
+  // Asks it to end as systemd does (SIGTERM) and waits up to 5 s: its exit code, as wait().
+  int stop() {
+    signal(SIGTERM);
+    return wait(std::chrono::seconds(5));
+  }
   std::string out() const { return slurp(stdout_file_); }
   std::string err() const { return slurp(stderr_file_); }
 

@@ -201,8 +201,7 @@ void kill_run(KillRun& r) {
   killed.signal(SIGKILL);
   killed.wait(2s);
   ASSERT_EQ(train.wait(), 0) << train.err();
-  standby.signal(SIGTERM);
-  EXPECT_EQ(standby.wait(5s), 0) << standby.err();
+  EXPECT_EQ(standby.stop(), 0) << standby.err();
   r.frames = pair.bus.frames();
   r.braking_from = pair.braking_from;
   r.standby_log = standby.err();
@@ -288,10 +287,8 @@ void frozen_run(FrozenRun& r) {
   ASSERT_EQ(train.wait(), 0) << train.err();
   r.stopping_at = bus_time_now_s();
   // The resumed one first: a master stopped on purpose hands over to the standby.
-  frozen.signal(SIGTERM);
-  EXPECT_EQ(frozen.wait(5s), 0) << frozen.err();
-  standby.signal(SIGTERM);
-  EXPECT_EQ(standby.wait(5s), 0) << standby.err();
+  EXPECT_EQ(frozen.stop(), 0) << frozen.err();
+  EXPECT_EQ(standby.stop(), 0) << standby.err();
   r.frames = pair.bus.frames();
   r.braking_from = pair.braking_from;
   r.frozen_log = frozen.err();
@@ -373,8 +370,7 @@ void start_run(StartRun& r) {
   b.signal(SIGTERM);
   EXPECT_EQ(a.wait(5s), 0) << a.err();
   EXPECT_EQ(b.wait(5s), 0) << b.err();
-  train.signal(SIGTERM);
-  train.wait(5s);
+  train.stop();
   for (const auto& s : bus.frames())
     if (s.time_s <= stop_at) r.frames.push_back(s);
   // Provoked: one unit's start-up as master (through standby while it did
@@ -450,10 +446,8 @@ void bus_down_run(BusDownRun& r) {
   std::this_thread::sleep_for(2s);
   EXPECT_EQ(train.wait(), 0) << train.err();
   r.stopping_at = bus_time_now_s();
-  b.signal(SIGTERM);
-  EXPECT_EQ(b.wait(5s), 0) << b.err();
-  a.signal(SIGTERM);
-  EXPECT_EQ(a.wait(5s), 0) << a.err();
+  EXPECT_EQ(b.stop(), 0) << b.err();
+  EXPECT_EQ(a.stop(), 0) << a.err();
   run("cangw -F");
   r.frames = bus.frames();
   r.master_log = a.err();

@@ -44,11 +44,9 @@ TEST_P(ClosedLoop, Friction05AgreesWithBrakeSimAndTheWholeCandumpDecodesWithoutE
   std::this_thread::sleep_for(500ms);
   auto train = plant("friction-0.5", "plant-" + mode);
   ASSERT_EQ(train.wait(), 0) << train.err();
-  gw.signal(SIGTERM);
-  EXPECT_EQ(gw.wait(5s), 0) << gw.err();
+  EXPECT_EQ(gw.stop(), 0) << gw.err();
   std::this_thread::sleep_for(200ms);
-  dump.signal(SIGTERM);
-  dump.wait(5s);
+  dump.stop();
 
   Process sim({BRAKE_SIM, "--scenario", "friction-0.5", "--scenario-dir", BRAKE_SOURCE_DIR "/plant/scenarios",
                "--mode", mode, "--json"},
@@ -113,8 +111,7 @@ EightCarRun eight_car_run(const std::string& train, const std::string& scenario)
                          scenario, "--json"},
                         tmp("plant-8car"));
   const int plant_rc = plant8.wait();
-  gw.signal(SIGTERM);
-  EXPECT_EQ(gw.wait(5s), 0) << gw.err();
+  EXPECT_EQ(gw.stop(), 0) << gw.err();
   run(std::string("tc qdisc del dev ") + kIface + " root");
   EXPECT_EQ(plant_rc, 0) << plant8.err();
   EightCarRun r;
@@ -218,8 +215,7 @@ TEST_F(System, ACutOutBogieAndALeakingCylinderAreFailedOnTheBusAndTheOthersTakeO
     std::this_thread::sleep_for(500ms);
     auto train = plant(scenario, std::string("plant-") + f.name);
     ASSERT_EQ(train.wait(), 0) << train.err();
-    gw.signal(SIGTERM);
-    EXPECT_EQ(gw.wait(5s), 0) << gw.err();
+    EXPECT_EQ(gw.stop(), 0) << gw.err();
     const auto can = last_json_line(train.out());
     const auto& faults = can["faults"];
     EXPECT_NE(std::find(faults.begin(), faults.end(), "bogie_fault"), faults.end()) << f.name << can.dump();
@@ -273,8 +269,7 @@ TEST_F(System, PlantLostDaemonReportsStaleInputsWithinThreePeriodsAndKeepsBrakin
     EXPECT_LE(d->values[bp::car_target::bogie1_target_pressure], 600e3);
     break;
   }
-  gw.signal(SIGTERM);
-  EXPECT_EQ(gw.wait(5s), 0);
+  EXPECT_EQ(gw.stop(), 0);
 }
 
 TEST_F(System, DaemonLostBogieUnitsGoToBackupWithinThreePeriodsAndStopTheTrain) {
@@ -352,8 +347,7 @@ TEST_F(System, MalformedAndBadCrcFramesAreCountedAndChangeNoOutput) {
     ASSERT_TRUE(d);
     for (std::size_t s = 0; s < bp::car_target::count; ++s) EXPECT_EQ(d->values[s], target_before->values[s]);
   }
-  gw.signal(SIGTERM);
-  EXPECT_EQ(gw.wait(5s), 0);
+  EXPECT_EQ(gw.stop(), 0);
   EXPECT_NE(gw.err().find("rejected input frames"), std::string::npos) << gw.err();
 }
 
@@ -379,8 +373,7 @@ TEST_F(System, InterfaceDownAndUpTheLoopRecoversWithoutARestart) {
   EXPECT_TRUE(last_json_line(train.out())["stopped"].get<bool>());
   // The very same process went on.
   EXPECT_EQ(kill(gw.pid(), 0), 0);
-  gw.signal(SIGTERM);
-  EXPECT_EQ(gw.wait(5s), 0);
+  EXPECT_EQ(gw.stop(), 0);
   const auto log = gw.err();
   EXPECT_NE(log.find("is down"), std::string::npos) << log;
   EXPECT_NE(log.find("up again"), std::string::npos) << log;
@@ -399,8 +392,7 @@ TEST_F(System, AFullTransmitQueueDropsFramesInsteadOfBlockingTheLoop) {
   run(std::string("tc qdisc change dev ") + kIface + " root plug release_indefinite");
   const auto released = bus.size();
   std::this_thread::sleep_for(1s);
-  gw.signal(SIGTERM);
-  EXPECT_EQ(gw.wait(5s), 0) << gw.err();
+  EXPECT_EQ(gw.stop(), 0) << gw.err();
   run(std::string("tc qdisc del dev ") + kIface + " root");
   const auto frames = bus.frames();
   std::vector<bp::Decoded> health;
@@ -530,8 +522,7 @@ TEST_F(System, AsAnUnprivilegedUserWithTheUnitsLimitsTheLoopGetsFifoAndLockedMem
   while (std::getline(status, line))
     if (line.rfind("VmLck:", 0) == 0) locked = line;
   EXPECT_EQ(locked.find(" 0 kB"), std::string::npos) << locked;
-  gw.signal(SIGTERM);
-  EXPECT_EQ(gw.wait(5s), 0) << gw.err();
+  EXPECT_EQ(gw.stop(), 0) << gw.err();
   EXPECT_EQ(count(gw.err(), "refused"), 0u) << gw.err();
 }
 
@@ -540,8 +531,7 @@ TEST_F(System, WhereTheSystemRefusesRealTimeOneClearWarningEachAndTheLoopRunsOn)
   auto gw = unprivileged_gatewayd("gatewayd-refused", false);
   std::this_thread::sleep_for(2s);
   EXPECT_GT(decoded_count(bus, 0x500), 50u) << gw.err();  // about 150 once started; start-up under TCG takes a while
-  gw.signal(SIGTERM);
-  EXPECT_EQ(gw.wait(5s), 0) << gw.err();
+  EXPECT_EQ(gw.stop(), 0) << gw.err();
   const auto log = gw.err();
   EXPECT_EQ(count(log, "SCHED_FIFO priority 80 (raise LimitRTPRIO) refused"), 1u) << log;
   EXPECT_EQ(count(log, "mlockall (raise LimitMEMLOCK) refused"), 1u) << log;

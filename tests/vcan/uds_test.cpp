@@ -141,8 +141,7 @@ TEST_F(Uds, RawRequestsFromCanUtilsGetByteExactResponses) {
   std::this_thread::sleep_for(200ms);
   EXPECT_EQ(isotp("3E 00"), "7E 00");
   std::this_thread::sleep_for(200ms);
-  dump.signal(SIGTERM);
-  dump.wait(5s);
+  dump.stop();
   EXPECT_NE(dump.out().find(" vcan0 7E8#027E00CCCCCCCCCC"), std::string::npos) << dump.out();
   EXPECT_EQ(isotp("10 03"), "50 03 00 32 01 F4");
   EXPECT_EQ(isotp("22 F1 86"), "62 F1 86 03");
@@ -164,8 +163,7 @@ TEST_F(Uds, RawRequestsFromCanUtilsGetByteExactResponses) {
   EXPECT_EQ(isotp("10 01"), "50 01 00 32 01 F4");
   EXPECT_EQ(isotp("14 FF FF FF"), "7F 14 7F") << "back in the default session";
 
-  gw.signal(SIGTERM);
-  EXPECT_EQ(gw.wait(5s), 0) << gw.err();
+  EXPECT_EQ(gw.stop(), 0) << gw.err();
   EXPECT_EQ(exit_count(gw.err(), "heap allocations in the running loop:"), 0u) << gw.err();
 }
 
@@ -215,8 +213,7 @@ TEST_F(Uds, BrakectlReadsTheLiveValuesListsAStoredDtcAndClearsIt) {
   EXPECT_NE(capture(uds + " clear --secret-file " + kSecretFile + " 2>&1").find("requiredTimeDelayNotExpired"),
             std::string::npos) << "the right secret must wait too";
   EXPECT_TRUE(wait_log(gw, "3 wrong keys in a row")) << gw.err();
-  gw.signal(SIGTERM);
-  EXPECT_EQ(gw.wait(5s), 0) << gw.err();
+  EXPECT_EQ(gw.stop(), 0) << gw.err();
 }
 
 namespace {
@@ -257,8 +254,7 @@ Stop stop_with(bool flooded, const std::string& name) {
   EXPECT_EQ(train.wait(), 0) << train.err();
   stop = true;
   flood.join();
-  gw.signal(SIGTERM);
-  EXPECT_EQ(gw.wait(5s), 0) << gw.err();
+  EXPECT_EQ(gw.stop(), 0) << gw.err();
   EXPECT_EQ(exit_count(gw.err(), "heap allocations in the running loop:"), 0u) << gw.err();
   r.can = last_json_line(train.out());
   r.overruns = exit_count(gw.err(), "overruns");
