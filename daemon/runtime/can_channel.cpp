@@ -42,10 +42,11 @@ void CanChannel::WaitMemory::deallocate(void* p) noexcept {
 
 struct CanChannel::WaitHandler {
   CanChannel* channel;
+  std::shared_ptr<WaitMemory> memory;  // copied, not allocated
   using allocator_type = WaitAllocator<WaitHandler>;
-  allocator_type get_allocator() const noexcept { return allocator_type(&channel->wait_memory_); }
+  allocator_type get_allocator() const noexcept { return allocator_type(memory.get()); }
   void operator()(const boost::system::error_code& error) const {
-    if (error) return;  // cancelled: closed or shutting down
+    if (error) return;  // cancelled: closed or shutting down; the channel may be gone
     channel->drain();
     channel->wait();
   }
@@ -53,7 +54,7 @@ struct CanChannel::WaitHandler {
 
 void CanChannel::wait() {
   if (!descriptor_) return;
-  descriptor_->async_wait(boost::asio::posix::stream_descriptor::wait_read, WaitHandler{this});
+  descriptor_->async_wait(boost::asio::posix::stream_descriptor::wait_read, WaitHandler{this, wait_memory_});
 }
 
 void CanChannel::drain() noexcept {

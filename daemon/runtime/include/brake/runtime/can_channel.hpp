@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -48,6 +49,8 @@ class CanChannel {
   // otherwise takes it from a per-thread cache of one block that the loop's
   // timer shares: after a reopening there is one more operation in flight
   // than blocks, and every reopening cost a heap allocation in the loop.
+  // Shared with the wait's handler: a wait cancelled when the channel closes
+  // is freed by the io_context, which may outlive the channel.
   class WaitMemory {
    public:
     void* allocate(std::size_t size);
@@ -83,7 +86,7 @@ class CanChannel {
   FrameHandler on_frame_;
   int last_errno_ = 0;
   double last_reopen_try_s_ = -1e300;
-  WaitMemory wait_memory_;
+  std::shared_ptr<WaitMemory> wait_memory_ = std::make_shared<WaitMemory>();
 };
 
 }  // namespace brake::runtime
