@@ -64,11 +64,6 @@ TEST(GainDisturbanceEstimator, SpeedNoiseMovesTheEstimateLittle) {
   }
 }
 
-// The filter starts from one speed sample. A sample 2 cm/s off (a phonic
-// wheel's jitter) fades through the filter as exp(-lambda t); read as a
-// disturbance while d's regressor is still small, it made d -0.7 m/s^2 in the
-// first 0.1 s of a fleet train's stop and the correction take force away
-// during the build-up. As a start term of its own it moves d little.
 // How far d strays from the truth in the first 3 s of a build-up on a downhill
 // line (k = 1, d = -0.1) when the first speed sample is off by `offset_mps`.
 double disturbance_stray(const bc::GainDisturbanceConfig& config, double offset_mps, bc::GainDisturbance& end) {
@@ -87,6 +82,11 @@ double disturbance_stray(const bc::GainDisturbanceConfig& config, double offset_
   return worst;
 }
 
+// The filter starts from one speed sample. A sample 2 cm/s off (a phonic
+// wheel's jitter) fades through the filter as exp(-lambda t); read as a
+// disturbance while d's regressor is still small, it made d -0.7 m/s^2 in the
+// first 0.1 s of a fleet train's stop and the correction take force away
+// during the build-up. As a start term of its own it moves d little.
 TEST(GainDisturbanceEstimator, AnOffFirstSpeedSampleDoesNotPassForADisturbance) {
   bc::GainDisturbanceConfig without_start;
   without_start.initial_start_sd_mps2 = 1e-9;  // the start term left out: a filter of k and d alone

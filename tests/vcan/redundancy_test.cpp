@@ -52,8 +52,8 @@ struct Takeover {
 };
 
 Takeover takeover_after(const std::vector<Seen>& frames, double after_s, int master = 0) {
-  const double standby = 1 - master;
-  const auto standby_status = status_of(1 - master);
+  const int standby = 1 - master;
+  const auto standby_status = status_of(standby);
   Takeover t;
   auto put = [](std::array<double, bp::kMaxBogies>& into, const bp::Decoded& d) {
     into[bp::bogie_instance(d.instance, 0)] = d.values[bp::car_target::bogie1_target_pressure];
@@ -173,7 +173,6 @@ Run undisturbed(const char* what, Attempt attempt) {
   }
   return r;
 }
-
 
 class Redundancy : public System {};
 
