@@ -361,7 +361,7 @@ void Controller::blend(const Inputs& in, double target_force, const Masses& m, d
     // What ED was asked for last period and has not achieved, beyond a tenth
     // of it (its feedback's noise and gain error, not a lag worth EP's valves).
     double ed_requested = 0;
-    for (std::size_t c = 0; c < t.car_count; ++c) ed_requested += out_.ed_request_n[c];
+    for (std::size_t c = 0; c < t.car_count; ++c) ed_requested += ed_planned_n_[c];
     const double ed_lagging = std::max(0.0, 0.9 * ed_requested - achieved_total);
     const double ep_planned = std::max(0.0, target_force - std::min(target_force, capability_later));
     ep_total = std::min(target_force, ep_planned + ed_lagging);
@@ -369,8 +369,24 @@ void Controller::blend(const Inputs& in, double target_force, const Masses& m, d
     ed_total = std::min(capability_total,
                         std::max(0.0, target_force - (ep_releasing ? ep_achieved : std::min(ep_achieved, ep_planned))));
   }
-  for (std::size_t c = 0; c < kMaxCars; ++c)
-    out_.ed_request_n[c] = capability_total > 0 ? ed_total * capability[c] / capability_total : 0.0;
+  // The traction units follow their request with a lag: in the adaptive
+  // mode, once its correction is on, ED is sent the target's jerk-limited
+  // ramp ahead by that lag, so that it meets the target in step rather than
+  // a lag behind (an ATO trim). Only the ramp: the target's slow changes with
+  // speed carry the speed's noise, which a derivative would put on ED. The
+  // build-up stays the nominal one that the estimator tells k and d apart
+  // by; no force is added ahead into a slide. The planner above judges ED by
+  // its request without the lead.
+  const double ramp_mps3 = adaptive_sliding_ ? std::min(0.0, target_ramp_mps3_) : target_ramp_mps3_;
+  double ed_sent = ed_total;
+  if (config_.control.mode == Mode::adaptive && adaptive_on_ && !emergency)
+    ed_sent = std::clamp(ed_total + config_.control.adaptive_ed_lag_s * ramp_mps3 * m.equivalent_total_kg, 0.0,
+                         capability_total);
+  for (std::size_t c = 0; c < kMaxCars; ++c) {
+    const double share = capability_total > 0 ? capability[c] / capability_total : 0.0;
+    ed_planned_n_[c] = ed_total * share;
+    out_.ed_request_n[c] = ed_sent * share;
+  }
 
   // EP over bogies in proportion to their load, each within what its adhesion
   // carries beside its ED share and what it gives at p_max; what a bogie
@@ -532,10 +548,13 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   out_.emergency = emergency;
 
   const double commanded = commanded_decel(cmd, speed);
+  target_ramp_mps3_ = 0;
   if (emergency) {
     target_decel_ = commanded;  // emergency: the nominal emergency force, at once
   } else {
     const double step = t.jerk_limit_mps3 * dt_;
+    if (std::abs(commanded - target_decel_) > step)
+      target_ramp_mps3_ = std::copysign(t.jerk_limit_mps3, commanded - target_decel_);
     target_decel_ = std::clamp(commanded, target_decel_ - step, target_decel_ + step);
   }
 

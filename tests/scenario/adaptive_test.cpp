@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <utility>
 
 #include "brake/plant/lockstep.hpp"
 #include "matrix.hpp"
@@ -89,17 +90,18 @@ TEST(Adaptive, ATransducerStuckHighDoesNotMakeABlendedStopShort) {
   EXPECT_GT(a.avg_decel_diff, -0.1);
 }
 
-// ATO station stops against the jerk-limited target: as close as decel. The
-// worst moment of either is a drop of the target that the cylinders follow
-// through their dead time and lag; on ato-2 it falls in ED's fade-out, where
-// the adaptive mode has already handed over to EP (0.167 against 0.161).
-TEST(Adaptive, AtoStopsFollowTheJerkLimitedTargetAsCloselyAsDecel) {
-  for (const char* name : {"ato-1", "ato-2"}) {
+// ATO station stops against the jerk-limited target, closer than decel: ED
+// is sent the target's changes ahead by its lag. On ato-1 the worst moment is
+// the step from 0.7 to 0.9 m/s^2 at 50 km/h: ED is at its limit there, and
+// the 0.2 s jerk-limited ramp is over before EP's dead time (0.3 s) is
+// (0.136, decel 0.176).
+TEST(Adaptive, AtoStopsFollowTheJerkLimitedTargetCloserThanDecel) {
+  for (const auto& [name, bound] : {std::pair{"ato-1", 0.14}, std::pair{"ato-2", 0.10}}) {
     const auto s = bpl::find_scenario(name, BRAKE_SOURCE_DIR "/plant/scenarios");
     const auto a = bpl::run_lockstep(s, bc::Mode::adaptive, brake::config::GatewayConfig{}).metrics;
     const auto d = bpl::run_lockstep(s, bc::Mode::decel, brake::config::GatewayConfig{}).metrics;
-    EXPECT_LE(std::abs(a.max_inst_decel_diff_jerk_limited), 0.17) << name;
-    EXPECT_LT(std::abs(a.max_inst_decel_diff_jerk_limited), std::abs(d.max_inst_decel_diff_jerk_limited) + 0.01) << name;
+    EXPECT_LE(std::abs(a.max_inst_decel_diff_jerk_limited), bound) << name;
+    EXPECT_LT(std::abs(a.max_inst_decel_diff_jerk_limited), std::abs(d.max_inst_decel_diff_jerk_limited) - 0.03) << name;
     EXPECT_LT(std::abs(a.avg_decel_diff_jerk_limited), 0.01) << name;
   }
 }

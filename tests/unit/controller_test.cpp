@@ -518,3 +518,41 @@ TEST(Controller, AdaptiveBlendingFillsEdsRampWithEpWithoutGivingEpEdsShare) {
   EXPECT_LT(ep_force(), 0.05 * demand);
   EXPECT_GT(ed_request(out), 0.95 * out.status.target_force_n);
 }
+
+// ED follows its request with a first-order lag (adaptive_ed_lag_s). Once the
+// adaptive mode's correction is on, ED is sent a target's change ahead by
+// that lag and meets the jerk-limited target in step. Decel's ED trails the
+// 0.2 s ramp from 0.5 to 0.3 m/s^2 by 0.15 s x 1 m/s^3 x (1 - exp(-0.2 / 0.15)) = 0.11 m/s^2.
+double worst_ed_lag_after_ato_step(bc::Mode mode) {
+  PointMassLoop loop;
+  loop.config.control.mode = mode;
+  loop.speed = 15;
+  loop.command = {.demand = bc::Demand::ato, .service_level = 0, .ato_target_mps2 = 0.5, .emergency_traction = false,
+                  .valid = true};
+  bc::Controller controller(loop.config);
+  const auto& t = loop.config.train;
+  const double lag_gain = 1 - std::exp(-loop.config.control.period_s / loop.config.control.adaptive_ed_lag_s);
+  std::array<double, bc::kMaxCars> ed_achieved{};
+  double worst = 0;
+  while (loop.time < 8) {
+    if (loop.time >= 6) loop.command.ato_target_mps2 = 0.3;
+    auto in = loop.inputs();
+    for (std::size_t c = 0; c < t.car_count; ++c)
+      if (t.cars[c].motor) in.ed[c] = {ed_achieved[c], t.ed_capability_per_motor_car(loop.speed), false, true};
+    const auto& out = controller.step(in);
+    double ed = 0;
+    for (std::size_t c = 0; c < t.car_count; ++c) {
+      ed_achieved[c] += (out.ed_request_n[c] - ed_achieved[c]) * lag_gain;
+      ed += ed_achieved[c];
+    }
+    loop.advance(out);
+    loop.speed -= ed / loop.mass_equivalent() * loop.config.control.period_s;
+    if (loop.time >= 6) worst = std::max(worst, std::abs(ed - out.status.target_force_n) / loop.mass_equivalent());
+  }
+  return worst;
+}
+
+TEST(Controller, AdaptiveModeSendsEdTheTargetsChangeAheadByItsLag) {
+  EXPECT_NEAR(worst_ed_lag_after_ato_step(bc::Mode::decel), 0.11, 0.01);
+  EXPECT_LT(worst_ed_lag_after_ato_step(bc::Mode::adaptive), 0.03);
+}
