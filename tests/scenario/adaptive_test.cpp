@@ -91,7 +91,7 @@ TEST(Adaptive, ATransducerStuckHighDoesNotMakeABlendedStopShort) {
 }
 
 // ATO station stops against the jerk-limited target, closer than decel: ED
-// is sent the target's changes ahead by its lag. On ato-1 the worst moment is
+// is sent the target's ramps ahead by its lag. On ato-1 the worst moment is
 // the step from 0.7 to 0.9 m/s^2 at 50 km/h: ED is at its limit there, and
 // the 0.2 s jerk-limited ramp is over before EP's dead time (0.3 s) is
 // (0.136, decel 0.176).

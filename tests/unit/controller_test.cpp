@@ -519,10 +519,12 @@ TEST(Controller, AdaptiveBlendingFillsEdsRampWithEpWithoutGivingEpEdsShare) {
   EXPECT_GT(ed_request(out), 0.95 * out.status.target_force_n);
 }
 
+namespace {
+
 // ED follows its request with a first-order lag (adaptive_ed_lag_s). Once the
-// adaptive mode's correction is on, ED is sent a target's change ahead by
-// that lag and meets the jerk-limited target in step. Decel's ED trails the
-// 0.2 s ramp from 0.5 to 0.3 m/s^2 by 0.15 s x 1 m/s^3 x (1 - exp(-0.2 / 0.15)) = 0.11 m/s^2.
+// adaptive mode's correction is on, ED is sent the target's jerk-limited ramp
+// ahead by that lag and meets the target in step. Decel's ED trails the 0.2 s
+// ramp from 0.5 to 0.3 m/s^2 by 0.15 s x 1 m/s^3 x (1 - exp(-0.2 / 0.15)) = 0.11 m/s^2.
 double worst_ed_lag_after_ato_step(bc::Mode mode) {
   PointMassLoop loop;
   loop.config.control.mode = mode;
@@ -552,7 +554,9 @@ double worst_ed_lag_after_ato_step(bc::Mode mode) {
   return worst;
 }
 
-TEST(Controller, AdaptiveModeSendsEdTheTargetsChangeAheadByItsLag) {
+}  // namespace
+
+TEST(Controller, AdaptiveModeSendsEdTheTargetsRampAheadByItsLag) {
   EXPECT_NEAR(worst_ed_lag_after_ato_step(bc::Mode::decel), 0.11, 0.01);
   EXPECT_LT(worst_ed_lag_after_ato_step(bc::Mode::adaptive), 0.03);
 }
