@@ -360,9 +360,7 @@ void Controller::blend(const Inputs& in, double target_force, const Masses& m, d
                                               bogie_supervision_.expected_pa(b)));
     // What ED was asked for last period and has not achieved, beyond a tenth
     // of it (its feedback's noise and gain error, not a lag worth EP's valves).
-    double ed_requested = 0;
-    for (std::size_t c = 0; c < t.car_count; ++c) ed_requested += ed_planned_n_[c];
-    const double ed_lagging = std::max(0.0, 0.9 * ed_requested - achieved_total);
+    const double ed_lagging = std::max(0.0, 0.9 * ed_planned_n_ - achieved_total);
     const double ep_planned = std::max(0.0, target_force - std::min(target_force, capability_later));
     ep_total = std::min(target_force, ep_planned + ed_lagging);
     const bool ep_releasing = ep_achieved > ep_total + 0.1 * target_force;
@@ -382,11 +380,9 @@ void Controller::blend(const Inputs& in, double target_force, const Masses& m, d
   if (config_.control.mode == Mode::adaptive && adaptive_on_ && !emergency)
     ed_sent = std::clamp(ed_total + config_.control.adaptive_ed_lag_s * ramp_mps3 * m.equivalent_total_kg, 0.0,
                          capability_total);
-  for (std::size_t c = 0; c < kMaxCars; ++c) {
-    const double share = capability_total > 0 ? capability[c] / capability_total : 0.0;
-    ed_planned_n_[c] = ed_total * share;
-    out_.ed_request_n[c] = ed_sent * share;
-  }
+  ed_planned_n_ = ed_total;
+  for (std::size_t c = 0; c < kMaxCars; ++c)
+    out_.ed_request_n[c] = capability_total > 0 ? ed_sent * capability[c] / capability_total : 0.0;
 
   // EP over bogies in proportion to their load, each within what its adhesion
   // carries beside its ED share and what it gives at p_max; what a bogie

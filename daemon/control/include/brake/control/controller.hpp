@@ -168,7 +168,7 @@ class Controller {
   double adaptive_target_ = 0;  // the target ahead by the cylinders' dead time and lag
   double target_decel_ = 0;
   std::array<double, kMaxBogies> fallback_pressure_pa_{};
-  std::array<double, kMaxCars> ed_planned_n_{};  // ED's share of the force, without the adaptive mode's lead
+  double ed_planned_n_ = 0;  // what ED was asked for last period, without the adaptive mode's lead
   double target_ramp_mps3_ = 0;  // the jerk limit's slope while it limits the target, else 0
   Outputs out_;
 };
