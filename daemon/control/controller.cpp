@@ -188,6 +188,7 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
     adaptive_time_s_ = 0;
   } else {
     // In a slide the force at the rail is the rail's, not the cylinders': nothing to learn.
+    if (sliding) adaptive_.hold_rate();
     adaptive_.update(speed, nominal_decel, span_s, !sliding);
     adaptive_time_s_ += span_s;
   }

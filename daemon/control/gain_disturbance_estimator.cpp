@@ -11,11 +11,14 @@ GainDisturbanceEstimator::GainDisturbanceEstimator(const GainDisturbanceConfig& 
 }
 
 void GainDisturbanceEstimator::reset(double speed_mps, double nominal_decel_mps2) noexcept {
-  x_ << 1.0, 0.0, 0.0;
-  p_ = Eigen::Vector3d(c_.initial_gain_sd * c_.initial_gain_sd,
+  x_ << 1.0, 0.0, 0.0, 0.0;
+  p_ = Eigen::Vector4d(c_.initial_gain_sd * c_.initial_gain_sd,
                        c_.initial_disturbance_sd_mps2 * c_.initial_disturbance_sd_mps2,
-                       c_.initial_start_sd_mps2 * c_.initial_start_sd_mps2)
+                       c_.initial_start_sd_mps2 * c_.initial_start_sd_mps2,
+                       c_.initial_rate_sd_mps3 * c_.initial_rate_sd_mps3)
            .asDiagonal();
+  rate_held_ = false;
+  rate_regressor_ = 0;
   speed_filtered_ = speed_mps;
   nominal_filtered_ = 0;
   disturbance_regressor_ = 0;
@@ -32,18 +35,34 @@ void GainDisturbanceEstimator::update(double speed_mps, double nominal_decel_mps
   nominal_filtered_ += (0.5 * (last_nominal_ + nominal_decel_mps2) - nominal_filtered_) * g;
   last_nominal_ = nominal_decel_mps2;
   disturbance_regressor_ += (1 - disturbance_regressor_) * g;
-  // Predict: both parameters wander.
+  // d moving at r for the filter's memory leaves it r times the memory's mean age behind.
+  rate_regressor_ += (disturbance_regressor_ / c_.lambda_per_s - rate_regressor_) * g;
+  // Predict: the parameters wander, d at its rate while it is learnt.
+  if (learn) {
+    Eigen::Matrix4d f = Eigen::Matrix4d::Identity();
+    f(1, 3) = dt_s;
+    x_ = f * x_;
+    p_ = f * p_ * f.transpose();
+  }
   p_(0, 0) += c_.gain_walk_per_sqrt_s * c_.gain_walk_per_sqrt_s * dt_s;
   p_(1, 1) += c_.disturbance_walk_mps2_per_sqrt_s * c_.disturbance_walk_mps2_per_sqrt_s * dt_s;
+  if (!rate_held_) p_(3, 3) += c_.rate_walk_mps3_per_sqrt_s * c_.rate_walk_mps3_per_sqrt_s * dt_s;
   if (!learn) return;
   const double y = (speed_filtered_ - speed_mps) * g / ((1 - g) * dt_s);
-  const Eigen::RowVector3d h(nominal_filtered_, disturbance_regressor_, 1 - disturbance_regressor_);
+  const Eigen::RowVector4d h(nominal_filtered_, disturbance_regressor_, 1 - disturbance_regressor_, -rate_regressor_);
   // Correct with this period's filtered deceleration.
   const double s = (h * p_ * h.transpose())(0, 0) + c_.measurement_sd_mps2 * c_.measurement_sd_mps2;
-  const Eigen::Vector3d k = p_ * h.transpose() / s;
+  const Eigen::Vector4d k = p_ * h.transpose() / s;
   x_ += k * (y - (h * x_)(0, 0));
-  p_ = (Eigen::Matrix3d::Identity() - k * h) * p_;
+  p_ = (Eigen::Matrix4d::Identity() - k * h) * p_;
   p_ = 0.5 * (p_ + p_.transpose());  // keep it symmetric against rounding
+}
+
+void GainDisturbanceEstimator::hold_rate() noexcept {
+  x_(3) = 0;
+  p_.row(3).setZero();
+  p_.col(3).setZero();
+  rate_held_ = true;
 }
 
 GainDisturbance GainDisturbanceEstimator::bounded(double gain_lo, double gain_hi,

@@ -40,9 +40,10 @@ Worst worst_over_seeds(std::string_view name, bc::Mode mode) {
 
 }  // namespace
 
-// From 8 s every Table 2 and 3 row within 0.07 but ramp-varying (a gradient
-// that never stops changing, trailed by the pneumatic lag: 0.09), each better
-// than decel on its worst seed (decel: up to 0.148).
+// From 8 s every Table 2 and 3 row within 0.06, issue 11's goal, each better
+// than decel on its worst seed (decel: up to 0.148). The closest is
+// ramp-varying (0.058): d's rate, a state of the estimator, follows its
+// gradient's ramps; as a random walk alone d trailed them (0.086).
 TEST(Adaptive, FromEightSecondsEveryPaperRowIsWithinHalfThePapersEnvelopeAndBetterThanDecel) {
   for (const auto& row : bpl::kPaperRows) {
     if (row.scenario.starts_with("antiskid") || row.scenario.starts_with("ato")) continue;
@@ -52,7 +53,7 @@ TEST(Adaptive, FromEightSecondsEveryPaperRowIsWithinHalfThePapersEnvelopeAndBett
                 "decel %.3f %.3f %.3f %.3f\n",
                 std::string(row.scenario).c_str(), a.max_from_8s, a.max_after_buildup, a.avg, a.avg_jerk_limited,
                 d.max_from_8s, d.max_after_buildup, d.avg, d.avg_jerk_limited);
-    EXPECT_LE(a.max_from_8s, row.scenario == "ramp-varying" ? 0.09 : 0.07) << row.scenario;
+    EXPECT_LE(a.max_from_8s, 0.06) << row.scenario;
     EXPECT_LT(a.max_from_8s, d.max_from_8s) << row.scenario;
     // The average against the target as the paper steps it carries the
     // build-up (some -0.012 m/s^2 of dead time and fill, in every mode); against the jerk-limited target it is small.
@@ -71,6 +72,30 @@ TEST(Adaptive, ValveActionsPerKindStayWithinThePapersRatesButOnTheLineRamp) {
                 100 * kind.rate(kind.adaptive), 100 * kind.rate(), 100 * kind.paper_rate);
     EXPECT_LE(kind.rate(kind.adaptive), kind.kind == "line ramp" ? 1.3 : kind.paper_rate) << kind.kind;
   }
+}
+
+// On a poor rail the train slides throughout and the rail, not the
+// cylinders, sets the deceleration. Between slides the wheels recover: what
+// the estimator's rate of d learnt from them swung the correction and cost
+// 30 % more valve actions than nominal over seeds 1-8. Held from the first
+// slide on, the mode wears the valves little more than nominal. The stop is
+// up to 5.4 % longer than nominal's (seed 1): the axles creep before the
+// first slide is flagged, the reference speed falls faster than the train,
+// the estimate reads k = 2 and the slide rule then holds that correction.
+TEST(Adaptive, OnAPoorRailTheValvesWearLittleMoreThanNominals) {
+  unsigned adaptive_valves = 0, nominal_valves = 0;
+  for (unsigned seed = 1; seed <= 8; ++seed) {
+    auto s = bpl::find_scenario("antiskid-low-adhesion", BRAKE_SOURCE_DIR "/plant/scenarios");
+    s.seed = seed;
+    const auto a = bpl::run_lockstep(s, bc::Mode::adaptive, brake::config::GatewayConfig{}).metrics;
+    const auto n = bpl::run_lockstep(s, bc::Mode::nominal, brake::config::GatewayConfig{}).metrics;
+    ASSERT_TRUE(a.stopped) << seed;
+    EXPECT_LT(a.stop_distance_m, 1.06 * n.stop_distance_m) << seed;
+    adaptive_valves += a.valve_actions;
+    nominal_valves += n.valve_actions;
+  }
+  std::printf("valve actions over seeds 1-8: adaptive %u, nominal %u\n", adaptive_valves, nominal_valves);
+  EXPECT_LE(adaptive_valves, 1.2 * nominal_valves);
 }
 
 // A transducer that reads high must not hold ED back: the hand-over asks ED

@@ -119,3 +119,39 @@ TEST(GainDisturbanceEstimator, TheCommandMakesTheTargetAndIsCertainOnlyOnceExcit
   // Bounded: a gain it may not believe is clamped.
   EXPECT_NEAR(e.bounded(0.9, 2.0, 1.0).nominal_for(1.0), (1.0 - e.disturbance_mps2()) / 0.9, 1e-12);
 }
+
+namespace {
+
+// How far d trails a gradient that starts to change at 0.06 m/s^3 (30 per
+// mille over 5 s at 70 km/h) once the build-up is over, after 5 s of the ramp.
+double ramp_lag(const bc::GainDisturbanceConfig& config, bool hold_rate) {
+  bc::GainDisturbanceEstimator e(config, kDt);
+  double v = 30, t = 0;
+  e.reset(v, 0);
+  if (hold_rate) e.hold_rate();
+  auto d = [](double at) { return 0.06 * std::max(0.0, at - 3); };
+  while (t < 8) {
+    const double u0 = build_up(t), u1 = build_up(t + kDt);
+    v -= (0.5 * (u0 + u1) + 0.5 * (d(t) + d(t + kDt))) * kDt;
+    t += kDt;
+    e.update(v, u1, kDt);
+  }
+  return d(t) - e.disturbance_mps2();
+}
+
+}  // namespace
+
+// A random walk trails a ramp by the ramp's rate times how long the filter
+// takes to believe a change; d's rate as a state of its own closes that lag.
+TEST(GainDisturbanceEstimator, ARampingDisturbanceIsFollowedByItsRate) {
+  bc::GainDisturbanceConfig walk_only;
+  walk_only.rate_walk_mps3_per_sqrt_s = 0;
+  walk_only.initial_rate_sd_mps3 = 0;
+  const double lag = ramp_lag(bc::GainDisturbanceConfig{}, false);
+  const double lag_walk_only = ramp_lag(walk_only, false);
+  std::printf("d behind a 0.06 m/s^3 ramp after 5 s: %.3f, as a random walk alone %.3f\n", lag, lag_walk_only);
+  EXPECT_GT(lag_walk_only, 0.03);
+  EXPECT_LT(std::abs(lag), 0.3 * lag_walk_only);
+  // Held (after a slide), the rate is no state any longer: d is the random walk alone.
+  EXPECT_NEAR(ramp_lag(bc::GainDisturbanceConfig{}, true), lag_walk_only, 1e-9);
+}

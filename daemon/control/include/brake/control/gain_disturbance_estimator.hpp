@@ -15,6 +15,10 @@
 // as exp(-lambda t) and is a third, nuisance state c,
 //   y = k * u_f + d * (1 - exp(-lambda t)) + c * exp(-lambda t),
 // so that it cannot pass for a disturbance while d's regressor is still small.
+// A gradient that ramps is trailed by a random walk: d moves at a rate r, a
+// random walk of its own, and the filter's memory lags it by r times the
+// memory's mean age m (m -> 1/lambda), a fourth regressor:
+//   y = k * u_f + d * (1 - exp(-lambda t)) + c * exp(-lambda t) - r * m.
 // Eigen's fixed-size matrices: no heap. Pure.
 #include <Eigen/Core>
 
@@ -28,6 +32,8 @@ struct GainDisturbanceConfig {
   double initial_gain_sd = 0.3;
   double initial_disturbance_sd_mps2 = 0.3;
   double initial_start_sd_mps2 = 0.1;  // c: one speed sample's noise through lambda, the deceleration before
+  double rate_walk_mps3_per_sqrt_s = 0.02;
+  double initial_rate_sd_mps3 = 0.01;
 };
 
 // An estimate of k and d, and the nominal deceleration that gives a target by it.
@@ -46,6 +52,10 @@ class GainDisturbanceEstimator {
   // the filters run on and the estimate holds.
   void update(double speed_mps, double nominal_decel_mps2, double dt_s, bool learn = true) noexcept;
 
+  // From now on d moves by its random walk alone (after a slide: the rail sets the deceleration, and
+  // what d does between slides is the wheels recovering, not a gradient's rate).
+  void hold_rate() noexcept;
+
   double gain() const noexcept { return x_(0); }
   double disturbance_mps2() const noexcept { return x_(1); }
   Eigen::Matrix2d covariance() const noexcept { return p_.topLeftCorner<2, 2>(); }
@@ -56,11 +66,13 @@ class GainDisturbanceEstimator {
 
  private:
   GainDisturbanceConfig c_;
-  Eigen::Vector3d x_;  // k, d, c
-  Eigen::Matrix3d p_;
+  Eigen::Vector4d x_;  // k, d, c, r
+  Eigen::Matrix4d p_;
+  bool rate_held_ = false;
   double speed_filtered_ = 0, nominal_filtered_ = 0;
   double last_nominal_ = 0;           // the speed's change over a period is the mean u over it
   double disturbance_regressor_ = 0;  // 1 - exp(-lambda t): how much of d the filter has let through
+  double rate_regressor_ = 0;         // the mean age of what the filter holds
 };
 
 }  // namespace brake::control
