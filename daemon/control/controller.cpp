@@ -187,9 +187,12 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
     adaptive_running_ = true;
     adaptive_time_s_ = 0;
   } else {
-    // In a slide the force at the rail is the rail's, not the cylinders': nothing to learn.
+    // In a slide the force at the rail is the rail's, not the cylinders':
+    // nothing to learn. Nor while the reference speed is no rolling axle's:
+    // carried on through a slide of every axle, or catching up after one at
+    // its limit, it would read as a train braking too hard or too little.
     if (sliding) adaptive_.hold_rate();
-    adaptive_.update(speed, nominal_decel, span_s, !sliding);
+    adaptive_.update(speed, nominal_decel, span_s, !sliding && reference_.tracking());
     adaptive_time_s_ += span_s;
   }
   // On once the command is certain, and at the latest after decel's delay:
@@ -536,8 +539,20 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   // The EBCU judges the sliding degree of every axle itself (paper 4.2), not
   // only from the WSP flags: an axle well below the reference slides before
   // its WSP unit starts dumping, and then beta_hat must already not fall.
-  for (std::size_t a = 0; a < n_axles; ++a)
-    sliding = sliding || speed - axles[a].speed_mps > k.slide_slip_mps + k.slide_slip_ratio * speed;
+  // The adaptive mode's estimator reads the train's speed as the mean of its
+  // rolling axles: the fastest carries a phonic wheel's jitter whole, and
+  // the reference's rate limits clip it unevenly; the mean of n has 1/sqrt(n) of it.
+  double rolling_sum_mps = 0;
+  std::size_t rolling_axles = 0;
+  for (std::size_t a = 0; a < n_axles; ++a) {
+    const bool slips = speed - axles[a].speed_mps > k.slide_slip_mps + k.slide_slip_ratio * speed;
+    sliding = sliding || slips;
+    if (!slips && !axles[a].sliding) {
+      rolling_sum_mps += axles[a].speed_mps;
+      ++rolling_axles;
+    }
+  }
+  rolling_mean_speed_mps_ = rolling_axles > 0 ? rolling_sum_mps / static_cast<double>(rolling_axles) : speed;
   // WSP flags blink between dump cycles: a slide counts until slide_hold_s after the last one.
   since_slide_s_ = sliding ? 0.0 : since_slide_s_ + dt_;
   sliding = since_slide_s_ < k.slide_hold_s;
@@ -597,7 +612,7 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
       ep_expected += bogie_force_n(t.brake, bogie_friction(b), pressure);
     }
     const double u = (ep_expected + ed_expected) / m.equivalent_total_kg;
-    correction = adaptive_correction(braking && !emergency, usable, sliding, speed, u, span_s) + adaptive_target_ -
+    correction = adaptive_correction(braking && !emergency, usable, sliding, rolling_mean_speed_mps_, u, span_s) + adaptive_target_ -
                  target_decel_;
   }
   if (s.degraded) mode = Mode::nominal;

@@ -18,15 +18,32 @@ void GainDisturbanceEstimator::reset(double speed_mps, double nominal_decel_mps2
                        c_.initial_rate_sd_mps3 * c_.initial_rate_sd_mps3)
            .asDiagonal();
   rate_held_ = false;
-  rate_regressor_ = 0;
+  restart_filters(speed_mps, nominal_decel_mps2);
+}
+
+void GainDisturbanceEstimator::restart_filters(double speed_mps, double nominal_decel_mps2) noexcept {
   speed_filtered_ = speed_mps;
   nominal_filtered_ = 0;
   disturbance_regressor_ = 0;
+  rate_regressor_ = 0;
   last_nominal_ = nominal_decel_mps2;
+  paused_s_ = 0;
 }
 
 void GainDisturbanceEstimator::update(double speed_mps, double nominal_decel_mps2, double dt_s, bool learn) noexcept {
   if (!(dt_s > 0) || !std::isfinite(speed_mps) || !std::isfinite(nominal_decel_mps2)) return;
+  if (learn && paused_s_ >= 1 / c_.lambda_per_s) {
+    // After a pause as long as the filters' memory (a slide) they start
+    // afresh, as at the brake's start: what they held of it is the rail's,
+    // and it would read as a weak train or a downhill line.
+    restart_filters(speed_mps, nominal_decel_mps2);
+    x_(2) = 0;
+    p_.row(2).setZero();
+    p_.col(2).setZero();
+    p_(2, 2) = c_.initial_start_sd_mps2 * c_.initial_start_sd_mps2;
+    return;
+  }
+  paused_s_ = learn ? 0.0 : paused_s_ + dt_s;
   // One recursion for all three, x += g (input - x), so that they stay alike:
   // the speed's lag behind its filter, scaled to the filtered deceleration,
   // follows y += g (a - y) exactly when a is the mean deceleration over the step.

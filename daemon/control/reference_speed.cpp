@@ -22,6 +22,7 @@ bool ReferenceSpeed::update(std::span<const AxleReading> axles, double dt_s) noe
     return true;
   }
   const double next = std::clamp(raw, speed_ - decel_limit_ * dt_s, speed_ + accel_limit_ * dt_s);
+  tracking_ = rolling >= 0 && std::abs(next - raw) <= kTrackingToleranceMps;
   const double instant = (speed_ - next) / dt_s;
   if (rolling >= 0) decel_ += (instant - decel_) * (1.0 - std::exp(-dt_s / tau_));
   speed_ = std::max(0.0, next);

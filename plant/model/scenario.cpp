@@ -15,6 +15,18 @@ double load_fraction(const config::Reader& r, const std::string& key, double fal
   return r.number(key, fallback, 0, 1.2);
 }
 
+// A profile along the line [[distance_m, value], ...], linear between its
+// points, or one number for the whole line.
+control::Curve along_the_line(const config::Reader& r, const std::string& key, double fallback, double lo, double hi) {
+  const auto* node = r.find(key);
+  std::vector<control::Curve::Point> points{{0, fallback}};
+  if (node && !node->is_array()) points = {{0, r.number(key, fallback, lo, hi)}};
+  else if (node) points = r.pairs(key, 0, lo, hi);
+  control::Curve curve;
+  if (!curve.assign(points)) r.fail(node, key, "invalid");
+  return curve;
+}
+
 // A number for every element, [a, b, ...] in order from the cab, or
 // { n = value, ... } for some elements by their 1-based number.
 PerElement per_element(const config::Reader& r, const std::string& key, double lo, double hi) {
@@ -102,15 +114,8 @@ Scenario parse_scenario(const toml::table& root, const std::string& file_name, c
     s.friction_at_zero = r.number("friction.at_zero", 0.35, 0.05, 1.0);
     s.friction_per_kmh = r.number("friction.per_kmh", 0, -0.005, 0.005);
   }
-  // A gradient profile [[distance_m, per_mille], ...], or one number for the whole line.
-  const auto* gradient_node = r.find("track.gradient_per_mille");
-  std::vector<control::Curve::Point> gradient;
-  if (gradient_node && !gradient_node->is_array())
-    gradient = {{0, r.number("track.gradient_per_mille", 0, -60, 60)}};
-  else
-    gradient = r.pairs("track.gradient_per_mille", 0, -60, 60);
-  if (!s.gradient_per_mille.assign(gradient)) r.fail(gradient_node, "track.gradient_per_mille", "invalid");
-  s.adhesion = r.number("adhesion.mu", 0.25, 0.01, 0.6);
+  s.gradient_per_mille = along_the_line(r, "track.gradient_per_mille", 0, -60, 60);
+  s.adhesion_mu = along_the_line(r, "adhesion.mu", 0.25, 0.01, 0.6);
   constexpr control::Demand kModes[] = {control::Demand::service, control::Demand::fast, control::Demand::emergency,
                                         control::Demand::ato};
   s.demand = kModes[r.choice("command.mode", 0, {"service", "fast", "emergency", "ato"})];

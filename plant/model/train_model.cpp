@@ -143,6 +143,7 @@ void TrainModel::step(const Targets& targets) noexcept {
 
   double braking_force = 0;
   const double law = scenario_.friction_preset ? 0.0 : friction_law();
+  const double adhesion = scenario_.adhesion_mu(position_);
   for (std::size_t b = 0; b < train_.bogie_count(); ++b) {
     const std::size_t car = b / kBogiesPerCar;
     bool dump = false;
@@ -156,7 +157,7 @@ void TrainModel::step(const Targets& targets) noexcept {
     const double ep = control::bogie_force_n(true_.bogies[b].equipment, f, cylinders_[b].pressure_pa());
     const double ed = train_.cars[car].motor ? ed_achieved_n_[car] / kBogiesPerCar : 0.0;
     const double demand = (ep + ed) / kAxlesPerBogie;
-    const double peak = scenario_.adhesion * axle_normal_force_n_[car];
+    const double peak = adhesion * axle_normal_force_n_[car];
     for (std::size_t k = 0; k < kAxlesPerBogie; ++k) {
       Axle& axle = axles_[b * kAxlesPerBogie + k];
       double transmitted = demand;

@@ -78,10 +78,11 @@ TEST(Adaptive, ValveActionsPerKindStayWithinThePapersRatesButOnTheLineRamp) {
 // cylinders, sets the deceleration. Between slides the wheels recover: what
 // the estimator's rate of d learnt from them swung the correction and cost
 // 30 % more valve actions than nominal over seeds 1-8. Held from the first
-// slide on, the mode wears the valves little more than nominal. The stop is
-// up to 5.4 % longer than nominal's (seed 1): the axles creep before the
-// first slide is flagged, the reference speed falls faster than the train,
-// the estimate reads k = 2 and the slide rule then holds that correction.
+// slide on, the mode wears the valves little more than nominal (+18 %). Its
+// stop is 1,430-1,440 m on every seed, nominal's 1,416-1,430 m but 1,365 m
+// on seed 1. The axles creep before the first slide is flagged, faster than
+// the train but within the reference's limits; what the estimate learns of
+// that (less force, by up to 0.57 m/s^2) the slide rule holds through the slide.
 TEST(Adaptive, OnAPoorRailTheValvesWearLittleMoreThanNominals) {
   unsigned adaptive_valves = 0, nominal_valves = 0;
   for (unsigned seed = 1; seed <= 8; ++seed) {
@@ -96,6 +97,27 @@ TEST(Adaptive, OnAPoorRailTheValvesWearLittleMoreThanNominals) {
   }
   std::printf("valve actions over seeds 1-8: adaptive %u, nominal %u\n", adaptive_valves, nominal_valves);
   EXPECT_LE(adaptive_valves, 1.2 * nominal_valves);
+}
+
+// 60 m of wet rail: every axle slides, the WSP dumps, and the reference
+// speed carries on through the slide and catches up after it. Learning from
+// that, or from what the filters held of it, read as a weak train and the
+// correction over-braked on the dry rail after the patch by up to 0.27 m/s^2
+// (decel, the paper's method: 0.35). The estimate learns from rolling axles
+// only and its filters start afresh after a slide.
+TEST(Adaptive, AfterAWetPatchTheTrainDoesNotOverBrakeOnTheDryRail) {
+  for (unsigned seed = 1; seed <= 8; ++seed) {
+    auto s = bpl::find_scenario("wet-patch", BRAKE_SOURCE_DIR "/plant/scenarios");
+    s.seed = seed;
+    const auto a = bpl::run_lockstep(s, bc::Mode::adaptive, brake::config::GatewayConfig{}).metrics;
+    const auto d = bpl::run_lockstep(s, bc::Mode::decel, brake::config::GatewayConfig{}).metrics;
+    const auto n = bpl::run_lockstep(s, bc::Mode::nominal, brake::config::GatewayConfig{}).metrics;
+    ASSERT_TRUE(a.stopped) << seed;
+    EXPECT_LE(std::abs(a.max_inst_decel_diff), 0.10) << seed;
+    EXPECT_LT(std::abs(a.max_inst_decel_diff), std::abs(d.max_inst_decel_diff)) << seed;
+    EXPECT_LT(a.stop_distance_m, 1.015 * n.stop_distance_m) << seed;  // nominal over-brakes by some 0.02 m/s^2
+    EXPECT_LT(a.valve_actions, d.valve_actions) << seed;
+  }
 }
 
 // A transducer that reads high must not hold ED back: the hand-over asks ED

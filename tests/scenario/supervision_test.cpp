@@ -54,7 +54,7 @@ bool deliverable(const bpl::Scenario& s) {
     const double rail = m * (1 + car.rotating_mass_factor) * 1.175 - m * bc::kGravity * slope;  // downhill adds
     const double p = bc::bogie_pressure_pa(t.bogies[b].equipment, s.friction_at_zero, rail);
     if (p * t.bogies[b].pressure_gain > 0.95 * config.train.max_cylinder_pressure_pa) return false;
-    if (rail / (m * bc::kGravity) > 0.9 * s.adhesion) return false;
+    if (rail / (m * bc::kGravity) > 0.9 * s.adhesion_mu(0)) return false;
   }
   return true;
 }

@@ -155,3 +155,23 @@ TEST(GainDisturbanceEstimator, ARampingDisturbanceIsFollowedByItsRate) {
   // Held (after a slide), the rate is no state any longer: d is the random walk alone.
   EXPECT_NEAR(ramp_lag(bc::GainDisturbanceConfig{}, true), lag_walk_only, 1e-9);
 }
+
+// A slide: for 2 s the rail, not the cylinders, sets the deceleration (0.5
+// m/s^2 under u = 1), and the estimate holds. What the filters took in of it
+// must not read as a weak train once it learns again: they start afresh.
+TEST(GainDisturbanceEstimator, ASlideLeavesNothingInTheEstimateWhenItLearnsAgain) {
+  bc::GainDisturbanceEstimator e(bc::GainDisturbanceConfig{}, kDt);
+  double v = 30, t = 0;
+  e.reset(v, 0);
+  double worst_after = 0;
+  while (t < 9) {
+    const bool slides = t >= 4 && t < 6;
+    const double u0 = build_up(t), u1 = build_up(t + kDt);
+    v -= (slides ? 0.5 : 0.5 * (u0 + u1)) * kDt;
+    t += kDt;
+    e.update(v, u1, kDt, !slides);
+    if (t >= 6) worst_after = std::max(worst_after, std::abs(e.gain() + e.disturbance_mps2() - 1.0));
+  }
+  std::printf("the deceleration at u = 1 after the slide is off by at most %.3f\n", worst_after);
+  EXPECT_LT(worst_after, 0.02);
+}

@@ -157,6 +157,23 @@ TEST(Scenario, ErrorsNameFileLineAndKey) {
   EXPECT_NE(error_of("name = \"x\"\n[train\n").find("bad.toml:2: "), std::string::npos);
 }
 
+// A wet patch: the rail's adhesion along the line, as the gradient is; one number for the whole line.
+TEST(Scenario, AdhesionIsANumberOrAProfileAlongTheLine) {
+  const auto patch = bpl::parse_scenario("name = \"x\"\n[adhesion]\nmu = [[100, 0.25], [101, 0.06], [160, 0.06], [161, 0.25]]\n",
+                                         "x.toml");
+  EXPECT_EQ(patch.adhesion_mu(0), 0.25);
+  EXPECT_EQ(patch.adhesion_mu(130), 0.06);
+  EXPECT_EQ(patch.adhesion_mu(500), 0.25);
+  EXPECT_EQ(bpl::parse_scenario("name = \"x\"\n[adhesion]\nmu = 0.1\n", "x.toml").adhesion_mu(1e4), 0.1);
+  EXPECT_EQ(bpl::parse_scenario("name = \"x\"\n", "x.toml").adhesion_mu(0), 0.25);
+  try {
+    bpl::parse_scenario("name = \"x\"\n[adhesion]\nmu = [[0, 0.25], [50, 0.9]]\n", "bad.toml");
+    ADD_FAILURE() << "no error";
+  } catch (const bpl::ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.toml:3: adhesion.mu"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Scenario, LoadNamesAndFrictionLaw) {
   const auto s = bpl::parse_scenario(
       "name = \"x\"\n[train]\nload = \"AW0\"\nreported_load = \"AW3\"\n[friction]\nat_zero = 0.43\nper_kmh = -0.0003\n",

@@ -57,6 +57,42 @@ TEST(ReferenceSpeed, NoReadingHoldsTheReference) {
   EXPECT_EQ(ref.speed_mps(), 12.0);
 }
 
+// What the adaptive mode may learn from: the reference is a rolling axle's
+// speed within a phonic wheel's jitter; carried on through a slide of every
+// axle, or catching up after it at its acceleration limit, it is not.
+TEST(ReferenceSpeed, TracksARollingAxleButNotThroughOrJustAfterASlideOfEveryAxle) {
+  ReferenceSpeed ref(2.0, 1.5, 0.3);
+  double v = 20.0;
+  const AxleReading start[] = {{v, false}};
+  ref.update(start, 0.01);
+  for (int k = 0; k < 100; ++k, v -= 0.01) {
+    const double jitter = (k % 2 ? 0.04 : -0.04);  // 4 cm/s either way every period
+    const AxleReading rolling[] = {{v + jitter, false}, {v, false}};
+    ref.update(rolling, 0.01);
+    ASSERT_TRUE(ref.tracking()) << k;
+  }
+  // Every axle slides for 2 s: the reference carries on at 1 m/s^2 while
+  // the train, on a poor rail, decelerates at 0.5 m/s^2.
+  for (int k = 0; k < 200; ++k, v -= 0.005) {
+    const AxleReading sliding[] = {{v - 3, true}, {v - 4, true}};
+    ref.update(sliding, 0.01);
+    EXPECT_FALSE(ref.tracking()) << k;
+  }
+  const double gap_mps = v - ref.speed_mps();
+  ASSERT_GT(gap_mps, 0.5);
+  // The axles roll again; the reference, the gap low, catches up at 1.5 m/s^2 and tracks once it has.
+  int catching_up = 0;
+  for (int k = 0; k < 200; ++k, v -= 0.005) {
+    const AxleReading rolling[] = {{v, false}, {v, false}};
+    ref.update(rolling, 0.01);
+    catching_up += !ref.tracking();
+  }
+  EXPECT_TRUE(ref.tracking());
+  EXPECT_NEAR(ref.speed_mps(), v + 0.005, 1e-9);
+  // The gap closes at 1.5 + 0.5 m/s^2, to within the tolerance.
+  EXPECT_NEAR(catching_up * 0.01, (gap_mps - ReferenceSpeed::kTrackingToleranceMps) / (1.5 + 0.5), 0.02);
+}
+
 // ---- wheel diameters -------------------------------------------------------------
 
 using brake::control::WheelCalibration;

@@ -149,6 +149,7 @@ class Controller {
   double applied_beta_ = 0;  // beta_hat_final after beta_rate_mps3
   double beta_hat_ = 0;
   double since_slide_s_ = 1e9;
+  double rolling_mean_speed_mps_ = 0;
   double beta_final_ = 0;
   double pi_integral_ = 0;
   double pi_held_ = 0;       // the PI correction of the last period with a speed

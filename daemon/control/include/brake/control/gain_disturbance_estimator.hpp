@@ -49,7 +49,8 @@ class GainDisturbanceEstimator {
   void reset(double speed_mps, double nominal_decel_mps2) noexcept;
   // One period: the train's speed and its nominal deceleration u; dt_s may span a gap.
   // Without `learn` (an axle slides: the rail, not the cylinders, sets the force)
-  // the filters run on and the estimate holds.
+  // the estimate holds; after a pause as long as the filters' memory they
+  // start afresh once it learns again.
   void update(double speed_mps, double nominal_decel_mps2, double dt_s, bool learn = true) noexcept;
 
   // From now on d moves by its random walk alone (after a slide: the rail sets the deceleration, and
@@ -65,10 +66,13 @@ class GainDisturbanceEstimator {
   double command_sd(double target_mps2) const noexcept;
 
  private:
+  void restart_filters(double speed_mps, double nominal_decel_mps2) noexcept;
+
   GainDisturbanceConfig c_;
   Eigen::Vector4d x_;  // k, d, c, r
   Eigen::Matrix4d p_;
   bool rate_held_ = false;
+  double paused_s_ = 0;  // how long it has not learnt
   double speed_filtered_ = 0, nominal_filtered_ = 0;
   double last_nominal_ = 0;           // the speed's change over a period is the mean u over it
   double disturbance_regressor_ = 0;  // 1 - exp(-lambda t): how much of d the filter has let through

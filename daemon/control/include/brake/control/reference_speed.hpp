@@ -23,6 +23,12 @@ class ReferenceSpeed {
   double speed_mps() const noexcept { return speed_; }
   // Low-pass filtered -dv/dt of the reference, for the status and the PI mode.
   double decel_mps2() const noexcept { return decel_; }
+  // The reference is a rolling axle's speed: not carried on through a slide
+  // of every axle, nor held to its limits (an axle that creeps into a slide,
+  // the reference catching up after one) further than a phonic wheel's
+  // jitter moves the fastest axle in a period (some 5 cm/s on a fleet train).
+  static constexpr double kTrackingToleranceMps = 0.1;
+  bool tracking() const noexcept { return tracking_; }
 
  private:
   double decel_limit_;
@@ -31,6 +37,7 @@ class ReferenceSpeed {
   double speed_ = 0;
   double decel_ = 0;
   bool initialised_ = false;
+  bool tracking_ = false;
 };
 
 }  // namespace brake::control

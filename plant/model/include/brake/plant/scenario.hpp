@@ -43,8 +43,7 @@ struct Scenario {
   bool friction_preset = true;  // true: the EBCU's preset per car type (0.34 / 0.36)
 
   control::Curve gradient_per_mille;  // x: distance m
-
-  double adhesion = 0.25;
+  control::Curve adhesion_mu{{0, 0.25}};  // the rail's, x: distance m (a wet patch)
 
   control::Demand demand = control::Demand::service;
   double service_level = 1.0;
