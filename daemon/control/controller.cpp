@@ -612,8 +612,8 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
       ep_expected += bogie_force_n(t.brake, bogie_friction(b), pressure);
     }
     const double u = (ep_expected + ed_expected) / m.equivalent_total_kg;
-    correction = adaptive_correction(braking && !emergency, usable, sliding, rolling_mean_speed_mps_, u, span_s) + adaptive_target_ -
-                 target_decel_;
+    correction = adaptive_correction(braking && !emergency, usable, sliding, rolling_mean_speed_mps_, u, span_s) +
+                 adaptive_target_ - target_decel_;
   }
   if (s.degraded) mode = Mode::nominal;
 

@@ -159,8 +159,8 @@ TEST(Scenario, ErrorsNameFileLineAndKey) {
 
 // A wet patch: the rail's adhesion along the line, as the gradient is; one number for the whole line.
 TEST(Scenario, AdhesionIsANumberOrAProfileAlongTheLine) {
-  const auto patch = bpl::parse_scenario("name = \"x\"\n[adhesion]\nmu = [[100, 0.25], [101, 0.06], [160, 0.06], [161, 0.25]]\n",
-                                         "x.toml");
+  const auto patch = bpl::parse_scenario(
+      "name = \"x\"\n[adhesion]\nmu = [[100, 0.25], [101, 0.06], [160, 0.06], [161, 0.25]]\n", "x.toml");
   EXPECT_EQ(patch.adhesion_mu(0), 0.25);
   EXPECT_EQ(patch.adhesion_mu(130), 0.06);
   EXPECT_EQ(patch.adhesion_mu(500), 0.25);
