@@ -37,10 +37,7 @@ void GainDisturbanceEstimator::update(double speed_mps, double nominal_decel_mps
     // afresh, as at the brake's start: what they held of it is the rail's,
     // and it would read as a weak train or a downhill line.
     restart_filters(speed_mps, nominal_decel_mps2);
-    x_(2) = 0;
-    p_.row(2).setZero();
-    p_.col(2).setZero();
-    p_(2, 2) = c_.initial_start_sd_mps2 * c_.initial_start_sd_mps2;
+    forget(2, c_.initial_start_sd_mps2);
     return;
   }
   paused_s_ = learn ? 0.0 : paused_s_ + dt_s;
@@ -76,10 +73,15 @@ void GainDisturbanceEstimator::update(double speed_mps, double nominal_decel_mps
 }
 
 void GainDisturbanceEstimator::hold_rate() noexcept {
-  x_(3) = 0;
-  p_.row(3).setZero();
-  p_.col(3).setZero();
+  forget(3, 0);
   rate_held_ = true;
+}
+
+void GainDisturbanceEstimator::forget(int state, double prior_sd) noexcept {
+  x_(state) = 0;
+  p_.row(state).setZero();
+  p_.col(state).setZero();
+  p_(state, state) = prior_sd * prior_sd;
 }
 
 GainDisturbance GainDisturbanceEstimator::bounded(double gain_lo, double gain_hi,

@@ -23,11 +23,16 @@ struct Worst {
   double max_from_8s = 0, avg = 0, avg_jerk_limited = 0, max_after_buildup = 0;
 };
 
+bpl::Scenario seeded(std::string_view name, unsigned seed) {
+  auto s = bpl::find_scenario(std::string(name), BRAKE_SOURCE_DIR "/plant/scenarios");
+  s.seed = seed;
+  return s;
+}
+
 Worst worst_over_seeds(std::string_view name, bc::Mode mode) {
   Worst w;
   for (unsigned seed = 1; seed <= 8; ++seed) {
-    auto s = bpl::find_scenario(std::string(name), BRAKE_SOURCE_DIR "/plant/scenarios");
-    s.seed = seed;
+    const auto s = seeded(name, seed);
     const auto m = bpl::run_lockstep(s, mode, brake::config::GatewayConfig{}).metrics;
     EXPECT_TRUE(m.stopped) << name << " seed " << seed;
     w.max_from_8s = std::max(w.max_from_8s, std::abs(m.max_inst_decel_diff));
@@ -42,7 +47,7 @@ Worst worst_over_seeds(std::string_view name, bc::Mode mode) {
 
 // From 8 s every Table 2 and 3 row within 0.06, issue 11's goal, each better
 // than decel on its worst seed (decel: up to 0.148). The closest is
-// ramp-varying (0.058): d's rate, a state of the estimator, follows its
+// ramp-varying (0.059): d's rate, a state of the estimator, follows its
 // gradient's ramps; as a random walk alone d trailed them (0.086).
 TEST(Adaptive, FromEightSecondsEveryPaperRowIsWithinHalfThePapersEnvelopeAndBetterThanDecel) {
   for (const auto& row : bpl::kPaperRows) {
@@ -86,8 +91,7 @@ TEST(Adaptive, ValveActionsPerKindStayWithinThePapersRatesButOnTheLineRamp) {
 TEST(Adaptive, OnAPoorRailTheValvesWearLittleMoreThanNominals) {
   unsigned adaptive_valves = 0, nominal_valves = 0;
   for (unsigned seed = 1; seed <= 8; ++seed) {
-    auto s = bpl::find_scenario("antiskid-low-adhesion", BRAKE_SOURCE_DIR "/plant/scenarios");
-    s.seed = seed;
+    const auto s = seeded("antiskid-low-adhesion", seed);
     const auto a = bpl::run_lockstep(s, bc::Mode::adaptive, brake::config::GatewayConfig{}).metrics;
     const auto n = bpl::run_lockstep(s, bc::Mode::nominal, brake::config::GatewayConfig{}).metrics;
     ASSERT_TRUE(a.stopped) << seed;
@@ -107,8 +111,7 @@ TEST(Adaptive, OnAPoorRailTheValvesWearLittleMoreThanNominals) {
 // only and its filters start afresh after a slide.
 TEST(Adaptive, AfterAWetPatchTheTrainDoesNotOverBrakeOnTheDryRail) {
   for (unsigned seed = 1; seed <= 8; ++seed) {
-    auto s = bpl::find_scenario("wet-patch", BRAKE_SOURCE_DIR "/plant/scenarios");
-    s.seed = seed;
+    const auto s = seeded("wet-patch", seed);
     const auto a = bpl::run_lockstep(s, bc::Mode::adaptive, brake::config::GatewayConfig{}).metrics;
     const auto d = bpl::run_lockstep(s, bc::Mode::decel, brake::config::GatewayConfig{}).metrics;
     const auto n = bpl::run_lockstep(s, bc::Mode::nominal, brake::config::GatewayConfig{}).metrics;

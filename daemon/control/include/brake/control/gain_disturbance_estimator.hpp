@@ -67,6 +67,8 @@ class GainDisturbanceEstimator {
 
  private:
   void restart_filters(double speed_mps, double nominal_decel_mps2) noexcept;
+  // A state back to 0 with this prior, uncorrelated with the others.
+  void forget(int state, double prior_sd) noexcept;
 
   GainDisturbanceConfig c_;
   Eigen::Vector4d x_;  // k, d, c, r
