@@ -26,7 +26,9 @@ Controller::Controller(const Config& config)
       holding_(config.holding, config.control.period_s),
       cylinder_lead_s_(config.supervision.cylinder_dead_time_s + config.supervision.cylinder_tau_s),
       ed_lag_gain_(1 - std::exp(-config.control.period_s / config.control.adaptive_ed_lag_s)),
-      adaptive_(GainDisturbanceConfig{.lambda_per_s = config.control.adaptive_lambda_per_s}, config.control.period_s) {
+      adaptive_(GainDisturbanceConfig{.lambda_per_s = config.control.adaptive_lambda_per_s}, config.control.period_s),
+      adaptive_past_{AdaptivePast{adaptive_, 0}, AdaptivePast{adaptive_, 0}, AdaptivePast{adaptive_, 0},
+                     AdaptivePast{adaptive_, 0}} {
   const auto errors = validate(config);
   if (!errors.empty()) throw std::invalid_argument("invalid configuration: " + errors.front());
   // Where a computed pressure is not finite, the bogie gets its AW3 full-service pressure.
@@ -172,6 +174,7 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
     adaptive_running_ = adaptive_on_ = adaptive_slid_ = adaptive_sliding_ = false;
     adaptive_final_ = adaptive_applied_ = 0;
     adaptive_slide_cap_ = k.beta_limit_mps2;
+    adaptive_slide_floor_ = -k.beta_limit_mps2;
     adaptive_held_ = {};
     adaptive_trim_ = 0;
     return 0;
@@ -182,18 +185,30 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
     adaptive_final_ = adaptive_applied_ = adaptive_trim_ = 0;
     return 0;
   }
+  const bool slide_starts = sliding && !adaptive_sliding_;
+  adaptive_sliding_ = sliding;
+  const double past_every_s = k.adaptive_creep_lookback_s / static_cast<double>(adaptive_past_.size());
   if (!adaptive_running_) {
     adaptive_.reset(speed, nominal_decel);
     adaptive_running_ = true;
     adaptive_time_s_ = 0;
+    adaptive_past_.fill({adaptive_, 0});
+    adaptive_past_due_s_ = past_every_s;
   } else {
     // In a slide the force at the rail is the rail's, not the cylinders':
-    // nothing to learn. Nor while the reference speed is no rolling axle's:
+    // nothing to learn, and what was learnt while the axles crept into it
+    // is the rail's too. Nor while the reference speed is no rolling axle's:
     // carried on through a slide of every axle, or catching up after one at
     // its limit, it would read as a train braking too hard or too little.
+    if (slide_starts) adaptive_.roll_back(adaptive_past_.front().estimator);
     if (sliding) adaptive_.hold_rate();
     adaptive_.update(speed, nominal_decel, span_s, !sliding && reference_.tracking());
     adaptive_time_s_ += span_s;
+  }
+  if (adaptive_time_s_ >= adaptive_past_due_s_) {
+    std::shift_left(adaptive_past_.begin(), adaptive_past_.end(), 1);
+    adaptive_past_.back() = {adaptive_, adaptive_final_};
+    adaptive_past_due_s_ = adaptive_time_s_ + past_every_s;
   }
   // On once the command is certain, and at the latest after decel's delay:
   // a weak train's command stays uncertain in absolute terms (it scales with
@@ -236,18 +251,25 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
   // poor: the correction may not add force beyond what it was then, a bound
   // that rises while the axles hold, at half the rate after each further
   // slide: a wet patch is left behind, rail that stays poor soon stops
-  // being probed.
+  // being probed. The slide began before it was flagged, as the axles crept
+  // away from the train, and the creep read as a train braking too hard:
+  // "before it" is from before the creep (adaptive_creep_lookback_s), and
+  // from then on the axles keep creeping between slides, so the correction
+  // takes no force away beyond that.
   if (sliding) {
-    raw = adaptive_final_;
-    if (!adaptive_sliding_) adaptive_recovery_mps3_ = adaptive_slid_ ? 0.5 * adaptive_recovery_mps3_
-                                                                      : k.adaptive_slide_recovery_mps3;
+    if (!adaptive_slid_) {
+      adaptive_recovery_mps3_ = k.adaptive_slide_recovery_mps3;
+      adaptive_slide_floor_ = adaptive_past_.front().correction_mps2;
+    } else if (slide_starts) {
+      adaptive_recovery_mps3_ *= 0.5;
+    }
     adaptive_slid_ = true;
-    adaptive_slide_cap_ = std::min(adaptive_slide_cap_, adaptive_final_);
+    raw = std::max(adaptive_final_, adaptive_slide_floor_);
+    adaptive_slide_cap_ = std::min(adaptive_slide_cap_, raw);
   } else if (adaptive_slid_) {
     adaptive_slide_cap_ += adaptive_recovery_mps3_ * dt_;
   }
-  adaptive_sliding_ = sliding;
-  if (adaptive_slid_) raw = std::min(raw, adaptive_slide_cap_);
+  if (adaptive_slid_) raw = std::clamp(raw, adaptive_slide_floor_, adaptive_slide_cap_);
   adaptive_final_ = raw;
   const double step = k.adaptive_rate_mps3 * dt_;
   adaptive_applied_ = std::clamp(adaptive_final_, adaptive_applied_ - step, adaptive_applied_ + step);

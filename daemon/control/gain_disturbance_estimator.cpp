@@ -77,6 +77,13 @@ void GainDisturbanceEstimator::hold_rate() noexcept {
   rate_held_ = true;
 }
 
+void GainDisturbanceEstimator::roll_back(const GainDisturbanceEstimator& earlier) noexcept {
+  x_ = earlier.x_;
+  p_ = earlier.p_;
+  rate_held_ = earlier.rate_held_;
+  paused_s_ = std::max(paused_s_, 1 / c_.lambda_per_s);
+}
+
 void GainDisturbanceEstimator::forget(int state, double prior_sd) noexcept {
   x_(state) = 0;
   p_.row(state).setZero();

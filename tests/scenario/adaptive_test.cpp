@@ -80,27 +80,36 @@ TEST(Adaptive, ValveActionsPerKindStayWithinThePapersRatesButOnTheLineRamp) {
 }
 
 // On a poor rail the train slides throughout and the rail, not the
-// cylinders, sets the deceleration. Between slides the wheels recover: what
-// the estimator's rate of d learnt from them swung the correction and cost
-// 30 % more valve actions than nominal over seeds 1-8. Held from the first
-// slide on, the mode wears the valves little more than nominal (+18 %). Its
-// stop is 1,430-1,440 m on every seed, nominal's 1,416-1,430 m but 1,365 m
-// on seed 1. The axles creep before the first slide is flagged, faster than
-// the train but within the reference's limits; what the estimate learns of
-// that (less force, by up to 0.57 m/s^2) the slide rule holds through the slide.
-TEST(Adaptive, OnAPoorRailTheValvesWearLittleMoreThanNominals) {
+// cylinders, sets the deceleration. Before the first slide is flagged the
+// axles creep, faster than the train but within the reference's limits, and
+// the estimate read that as a train braking too hard: the slide rule held
+// up to 0.61 m/s^2 less force through the slide. At the flag the estimate
+// and the correction go back to before the creep, and no less force after:
+// what is left is what the estimate held then (the running resistance of
+// 140 km/h, some 0.05 m/s^2, and the build-up). Between slides the wheels
+// recover, and d's rate, held from the first slide on, does not learn that.
+// The stop is 1,426-1,442 m on every seed, nominal's 1,416-1,430 m but
+// 1,365 m on seed 1 (under WSP cycling the stop is chaotic: zeroing the
+// correction only from 1.5 s on gives 1,429 m on seed 1).
+TEST(Adaptive, OnAPoorRailTheCreepBeforeASlideTakesNoForceAwayAndTheValvesWearAsNominals) {
   unsigned adaptive_valves = 0, nominal_valves = 0;
+  double most_taken_away = 0;
   for (unsigned seed = 1; seed <= 8; ++seed) {
     const auto s = seeded("antiskid-low-adhesion", seed);
-    const auto a = bpl::run_lockstep(s, bc::Mode::adaptive, brake::config::GatewayConfig{}).metrics;
+    const auto a = bpl::run_lockstep(s, bc::Mode::adaptive, brake::config::GatewayConfig{}, true);
     const auto n = bpl::run_lockstep(s, bc::Mode::nominal, brake::config::GatewayConfig{}).metrics;
-    ASSERT_TRUE(a.stopped) << seed;
-    EXPECT_LT(a.stop_distance_m, 1.06 * n.stop_distance_m) << seed;
-    adaptive_valves += a.valve_actions;
+    ASSERT_TRUE(a.metrics.stopped) << seed;
+    EXPECT_LT(a.metrics.stop_distance_m, 1.06 * n.stop_distance_m) << seed;
+    adaptive_valves += a.metrics.valve_actions;
     nominal_valves += n.valve_actions;
+    // From once the first slide is flagged (2 s) until the target tapers off for the stop.
+    for (const auto& p : a.trace)
+      if (p.time_s > 3 && p.speed_mps > 10) most_taken_away = std::max(most_taken_away, p.beta_hat_final);
   }
-  std::printf("valve actions over seeds 1-8: adaptive %u, nominal %u\n", adaptive_valves, nominal_valves);
-  EXPECT_LE(adaptive_valves, 1.2 * nominal_valves);
+  std::printf("valve actions over seeds 1-8: adaptive %u, nominal %u; most force taken away %.3f m/s^2\n",
+              adaptive_valves, nominal_valves, most_taken_away);
+  EXPECT_LE(adaptive_valves, 1.05 * nominal_valves);
+  EXPECT_LE(most_taken_away, 0.10);
 }
 
 // 60 m of wet rail: every axle slides, the WSP dumps, and the reference

@@ -26,6 +26,7 @@ struct PointMassLoop {
   bc::CommandInput command{.demand = bc::Demand::service, .service_level = 1.0, .ato_target_mps2 = 0,
                            .emergency_traction = false, .valid = true};
   bool sliding = false;
+  double slip_mps = 0;  // every axle this much slower than the train
 
   double mass_equivalent() const {
     double m = 0;
@@ -41,7 +42,7 @@ struct PointMassLoop {
     in.command = command;
     for (std::size_t b = 0; b < config.train.bogie_count(); ++b) {
       auto& bogie = in.bogies[b];
-      bogie.axle_speed_mps = {speed, speed};
+      bogie.axle_speed_mps = {speed - slip_mps, speed - slip_mps};
       bogie.sliding = {sliding, false};
       bogie.cylinder_pressure_pa = pressure[b];
       bogie.load_pressure_pa = config.train.load.air_spring_aw3_pa;
@@ -271,6 +272,44 @@ TEST(Controller, AfterASlideTheAdaptiveCorrectionRecoversToTheForceWeakPadsNeed)
   const auto& s = controller.outputs().status;
   EXPECT_GT(-s.beta_hat_final, at_slide + 0.1);
   EXPECT_NEAR(loop.decel, s.target_decel_mps2, 0.05) << "the weak train brakes at its target again";
+}
+
+// Before a slide is flagged every axle creeps, faster than the train but
+// within the reference speed's limits: that reads as a train braking too
+// hard, and the correction takes force away. At the flag it goes back to
+// what it was before the creep, and takes no more away after the slide.
+TEST(Controller, AtASlideTheAdaptiveCorrectionGoesBackToBeforeTheAxlesCrept) {
+  PointMassLoop loop;
+  loop.config.control.mode = bc::Mode::adaptive;
+  loop.true_friction_motor = loop.true_friction_trailer = 0.25;
+  bc::Controller controller(loop.config);
+  const double before_creep = -brake_until(loop, controller, 6);  // more force positive
+  ASSERT_GT(before_creep, 0.05) << "on, and adding force for the weak pads";
+  double lowest_in_creep = before_creep;
+  while (loop.time < 6.5) {
+    loop.slip_mps += 0.8 * loop.config.control.period_s;  // the axles 0.8 m/s^2 faster than the train
+    loop.advance(controller.step(loop.inputs()));
+    lowest_in_creep = std::min(lowest_in_creep, -controller.outputs().status.beta_hat_final);
+  }
+  ASSERT_LT(lowest_in_creep, before_creep - 0.1) << "the creep read as a train braking too hard";
+  loop.sliding = true;
+  const double rate = loop.config.control.adaptive_rate_mps3;
+  while (loop.time < 7) {
+    const auto& out = controller.step(loop.inputs());
+    const bool back = loop.time > 6.5 + (before_creep - lowest_in_creep) / rate + 0.02;  // at the correction's rate
+    if (back) {
+      ASSERT_GE(-out.status.beta_hat_final, before_creep - 0.02) << loop.time;
+    }
+    loop.advance(out);
+  }
+  loop.sliding = false;
+  loop.slip_mps = 0;
+  while (loop.time < 14) {
+    const auto& out = controller.step(loop.inputs());
+    ASSERT_GE(-out.status.beta_hat_final, before_creep - 0.02) << loop.time;
+    loop.advance(out);
+  }
+  EXPECT_NEAR(loop.decel, controller.outputs().status.target_decel_mps2, 0.05) << "the weak train brakes at its target";
 }
 
 // An axle far below the reference slides before its WSP unit flags it.

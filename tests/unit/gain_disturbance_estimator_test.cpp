@@ -175,3 +175,36 @@ TEST(GainDisturbanceEstimator, ASlideLeavesNothingInTheEstimateWhenItLearnsAgain
   std::printf("the deceleration at u = 1 after the slide is off by at most %.3f\n", worst_after);
   EXPECT_LT(worst_after, 0.02);
 }
+
+// Before a slide is flagged the axles creep: they fall behind the train, and
+// read as a train braking harder than its force says. Rolled back, at the
+// flag, to what it held a second before, the estimate is the train's again.
+TEST(GainDisturbanceEstimator, RolledBackToBeforeACreepTheEstimateIsTheTrainsAgain) {
+  const auto worst_after_slide = [](bool roll_back) {
+    bc::GainDisturbanceEstimator e(bc::GainDisturbanceConfig{}, kDt);
+    double train = 30, slip = 0, t = 0, worst = 0;
+    e.reset(train, 0);
+    auto before_creep = e;
+    while (t < 9) {
+      const double u0 = build_up(t), u1 = build_up(t + kDt);
+      train -= 0.5 * (u0 + u1) * kDt;
+      t += kDt;
+      const bool creeps = t > 3 && t <= 3.5, slides = t > 3.5 && t <= 4.5;
+      slip = creeps ? slip + 0.8 * kDt : slides ? slip : 0.0;  // 0.8 m/s^2 faster than the train
+      if (std::abs(t - 2.5) < kDt / 2) before_creep = e;
+      if (roll_back && std::abs(t - 3.5 - kDt) < kDt / 2) {
+        e.roll_back(before_creep);
+        EXPECT_EQ(e.gain(), before_creep.gain());
+        EXPECT_EQ(e.disturbance_mps2(), before_creep.disturbance_mps2());
+      }
+      e.update(train - slip, u1, kDt, !slides);
+      if (t > 4.5) worst = std::max(worst, std::abs(e.gain() + e.disturbance_mps2() - 1.0));
+    }
+    return worst;
+  };
+  const double rolled_back = worst_after_slide(true), kept = worst_after_slide(false);
+  std::printf("the deceleration at u = 1 after the slide is off by at most %.3f rolled back, %.3f kept\n",
+              rolled_back, kept);
+  EXPECT_LT(rolled_back, 0.02);
+  EXPECT_GT(kept, 0.2);
+}

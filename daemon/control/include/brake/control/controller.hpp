@@ -163,6 +163,16 @@ class Controller {
   double adaptive_slide_cap_ = 1e9;  // the correction when it first did, risen since
   bool adaptive_sliding_ = false;    // in the last period
   double adaptive_recovery_mps3_ = 0;  // how fast the cap rises now
+  double adaptive_slide_floor_ = -1e9;  // the correction from before the first slide's creep
+  // The estimate and the correction a while back, oldest first: a slide is
+  // flagged only once an axle has crept away, and the creep read as a train
+  // braking too hard.
+  struct AdaptivePast {
+    GainDisturbanceEstimator estimator;
+    double correction_mps2;
+  };
+  std::array<AdaptivePast, 4> adaptive_past_;
+  double adaptive_past_due_s_ = 0;  // when the next is taken
   // What the traction units were asked for, through their response: the
   // adaptive mode's ED force, so that an error of their feedback is not one of its.
   std::array<double, kMaxCars> ed_expected_n_{};

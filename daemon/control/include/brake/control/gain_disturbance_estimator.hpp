@@ -56,6 +56,9 @@ class GainDisturbanceEstimator {
   // From now on d moves by its random walk alone (after a slide: the rail sets the deceleration, and
   // what d does between slides is the wheels recovering, not a gradient's rate).
   void hold_rate() noexcept;
+  // Back to an earlier estimate (what was learnt since is not the train's);
+  // the filters start afresh when it learns again.
+  void roll_back(const GainDisturbanceEstimator& earlier) noexcept;
 
   double gain() const noexcept { return x_(0); }
   double disturbance_mps2() const noexcept { return x_(1); }
