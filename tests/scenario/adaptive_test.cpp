@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "brake/plant/lockstep.hpp"
+#include "campaign_report.hpp"
 #include "matrix.hpp"
 #include "paper_figures.hpp"
 
@@ -110,6 +111,43 @@ TEST(Adaptive, OnAPoorRailTheCreepBeforeASlideTakesNoForceAwayAndTheValvesWearAs
               adaptive_valves, nominal_valves, most_taken_away);
   EXPECT_LE(adaptive_valves, 1.05 * nominal_valves);
   EXPECT_LE(most_taken_away, 0.10);
+}
+
+// Rail of every adhesion from 0.05 to 0.13 under weak, nominal and strong
+// pads, level and 20 per mille up and down (plant/campaigns/poor-rail.toml):
+// the adaptive mode stops no more than 4 % beyond nominal's stop or the
+// ideal one, whichever is longer (3.2 % at most: weak pads downhill on 0.09),
+// and wears the valves less than nominal (0.69 of its actions). Holding
+// what the creep before a slide made it learn, it stopped up to 16 % beyond
+// and took twice nominal's valve actions.
+TEST(Adaptive, OnRailOfAnyPoorAdhesionItStopsAsNominalDoesAndWearsTheValvesLess) {
+  const auto c = bpl::load_campaign(BRAKE_SOURCE_DIR "/plant/campaigns/poor-rail.toml",
+                                    BRAKE_SOURCE_DIR "/plant/scenarios", brake::config::GatewayConfig{});
+  const auto results = bpl::run_campaign(c, {}, 2);
+  const auto same_train = [&](const bpl::CampaignRun& a, const bpl::CampaignRun& b) {
+    return a.base == b.base && a.combination == b.combination && a.draw == b.draw && a.seed == b.seed;
+  };
+  unsigned adaptive_valves = 0, nominal_valves = 0;
+  double worst = 0;
+  for (std::size_t i = 0; i < c.runs(); ++i) {
+    const auto a = c.run(i);
+    if (a.mode != bc::Mode::adaptive) continue;
+    for (std::size_t j = 0; j < c.runs(); ++j) {
+      const auto n = c.run(j);
+      if (n.mode != bc::Mode::nominal || !same_train(a, n)) continue;
+      const auto& ma = results[i];
+      const auto& mn = results[j];
+      ASSERT_TRUE(ma.stopped) << i;
+      const double ideal_m = ma.stop_distance_m - ma.stop_distance_error_m;
+      worst = std::max(worst, ma.stop_distance_m / std::max(mn.stop_distance_m, ideal_m));
+      adaptive_valves += ma.valve_actions;
+      nominal_valves += mn.valve_actions;
+    }
+  }
+  std::printf("stop over the longer of nominal's and the ideal: at most %.3f; valve actions adaptive %u, nominal %u\n",
+              worst, adaptive_valves, nominal_valves);
+  EXPECT_LE(worst, 1.04);
+  EXPECT_LT(adaptive_valves, nominal_valves);
 }
 
 // 60 m of wet rail: every axle slides, the WSP dumps, and the reference
