@@ -620,7 +620,10 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
     double ed_expected = 0;
     for (std::size_t c = 0; c < t.car_count; ++c) {
       ed_expected_n_[c] += (out_.ed_request_n[c] - ed_expected_n_[c]) * ed_lag_gain_;
-      if (t.cars[c].motor && in.ed[c].valid && !in.ed[c].fault) ed_expected += ed_expected_n_[c];
+      // A unit that reports a fault is asked for nothing, but ramps out as it
+      // does, not as asked: what it still gives is its feedback.
+      if (t.cars[c].motor && in.ed[c].valid)
+        ed_expected += in.ed[c].fault ? std::max(0.0, finite_or(in.ed[c].achieved_n, 0.0)) : ed_expected_n_[c];
     }
     // EP as the cylinders' model gives it from what was sent, not as measured:
     // the command is made in the units of what is sent, so that a cylinder that

@@ -187,6 +187,30 @@ TEST(Adaptive, ATransducerStuckHighDoesNotMakeABlendedStopShort) {
   EXPECT_GT(a.avg_decel_diff, -0.1);
 }
 
+// A traction unit that trips reports a fault and is asked for nothing, but
+// its force fades with the unit's lag. Counted as gone at once, the force it
+// still gave read as a train braking too hard, and the correction took up to
+// 0.05 m/s^2 more force away just as EP had to make up for ED. The dip
+// itself (0.41 m/s^2 here, in every mode) is EP's dead time and fill.
+TEST(Adaptive, WhenATractionUnitTripsTheCorrectionTakesNoForceAway) {
+  const std::string path = testing::TempDir() + "ed-trip.toml";
+  std::ofstream(path) << "name = \"ed-trip\"\n[train]\nload = \"AW3\"\ninitial_speed_kmh = 140\n"
+                         "ed_enabled = true\n[command]\nmode = \"service\"\nlevel = 100\n"
+                         "[actual]\ned_trip_at_s = { 1 = 10 }\n";
+  auto s = bpl::load_scenario(path);
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    s.seed = seed;
+    const auto a = bpl::run_lockstep(s, bc::Mode::adaptive, brake::config::GatewayConfig{}, true);
+    ASSERT_TRUE(a.metrics.stopped) << seed;
+    double before = 0, most_taken_after = -1;  // force taken away, m/s^2
+    for (const auto& p : a.trace) {
+      if (p.time_s < 10) before = p.beta_hat_final;
+      else if (p.time_s < 12) most_taken_after = std::max(most_taken_after, p.beta_hat_final);
+    }
+    EXPECT_LE(most_taken_after, before + 0.01) << seed;
+  }
+}
+
 // ATO station stops against the jerk-limited target, closer than decel: ED
 // is sent the target's ramps ahead by its lag. On ato-1 the worst moment is
 // the step from 0.7 to 0.9 m/s^2 at 50 km/h: ED is at its limit there, and
