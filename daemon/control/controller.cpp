@@ -254,8 +254,9 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
   // being probed. The slide began before it was flagged, as the axles crept
   // away from the train, and the creep read as a train braking too hard:
   // "before it" is from before the creep (adaptive_creep_lookback_s), and
-  // from then on the axles keep creeping between slides, so the correction
-  // takes no force away beyond that.
+  // the axles keep creeping between slides, so the correction takes no force
+  // away beyond that until no axle has slid for adaptive_creep_release_s:
+  // the rail carries the brake again, and that bound falls as the other rises.
   if (sliding) {
     if (!adaptive_slid_) {
       adaptive_recovery_mps3_ = k.adaptive_slide_recovery_mps3;
@@ -268,6 +269,7 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
     adaptive_slide_cap_ = std::min(adaptive_slide_cap_, raw);
   } else if (adaptive_slid_) {
     adaptive_slide_cap_ += adaptive_recovery_mps3_ * dt_;
+    if (since_slide_s_ >= k.adaptive_creep_release_s) adaptive_slide_floor_ -= adaptive_recovery_mps3_ * dt_;
   }
   if (adaptive_slid_) raw = std::clamp(raw, adaptive_slide_floor_, adaptive_slide_cap_);
   adaptive_final_ = raw;

@@ -115,6 +115,8 @@ std::vector<std::string> validate(const Config& config) {
           "control.adaptive_slide_recovery_mps3", "0 to 10 m/s^3");
   require(k.adaptive_creep_lookback_s > 0 && k.adaptive_creep_lookback_s <= 5, "control.adaptive_creep_lookback_s",
           "in (0, 5] s");
+  require(k.adaptive_creep_release_s >= k.slide_hold_s && k.adaptive_creep_release_s <= 60,
+          "control.adaptive_creep_release_s", "control.slide_hold_s to 60 s");
   require(k.adaptive_trim_limit_mps2 >= 0 && k.adaptive_trim_limit_mps2 <= 0.2, "control.adaptive_trim_limit_mps2",
           "0 to 0.2 m/s^2");
   require(k.adaptive_trim_time_s > 0 && k.adaptive_trim_time_s <= 60, "control.adaptive_trim_time_s", "in (0, 60] s");

@@ -170,6 +170,32 @@ TEST(Adaptive, AfterAWetPatchTheTrainDoesNotOverBrakeOnTheDryRail) {
   }
 }
 
+// The same patch, then 20 per mille up: once the rail has carried the brake
+// for adaptive_creep_release_s the correction may take away force again,
+// and the train follows its target up the hill (within 0.05; decel 0.09,
+// nominal 0.26). Held to what it was before the slide, it over-braked by
+// the gradient, 0.2 m/s^2, to the stop.
+TEST(Adaptive, AfterAWetPatchOnToAnUphillTheTrainFollowsItsTargetAgain) {
+  const std::string path = testing::TempDir() + "wet-patch-uphill.toml";
+  std::ofstream(path) << "name = \"wet-patch-uphill\"\n[train]\nload = \"AW3\"\ninitial_speed_kmh = 100\n"
+                         "[adhesion]\nmu = [[0, 0.25], [100, 0.25], [101, 0.06], [160, 0.06], [161, 0.25]]\n"
+                         "[track]\ngradient_per_mille = [[0, 0], [170, 0], [171, 20], [5000, 20]]\n"
+                         "[command]\nmode = \"service\"\nlevel = 100\n";
+  auto s = bpl::load_scenario(path);
+  const auto worst_from_12s = [&](bc::Mode mode) {
+    double worst = 0;
+    for (const auto& p : bpl::run_lockstep(s, mode, brake::config::GatewayConfig{}, true).trace)
+      if (p.time_s > 12 && p.speed_mps > 3) worst = std::max(worst, std::abs(p.decel_mps2 - p.target_decel_mps2));
+    return worst;
+  };
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    s.seed = seed;
+    const double adaptive = worst_from_12s(bc::Mode::adaptive);
+    EXPECT_LE(adaptive, 0.06) << seed;
+    EXPECT_LT(adaptive, worst_from_12s(bc::Mode::decel)) << seed;
+  }
+}
+
 // A transducer that reads high must not hold ED back: the hand-over asks ED
 // for what EP gives by the lower of the reading and the cylinder's model.
 // Trusting the reading, this stop was 20 % long (nominal: 11 %, the bogie vents and is failed).

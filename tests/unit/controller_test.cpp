@@ -277,7 +277,8 @@ TEST(Controller, AfterASlideTheAdaptiveCorrectionRecoversToTheForceWeakPadsNeed)
 // Before a slide is flagged every axle creeps, faster than the train but
 // within the reference speed's limits: that reads as a train braking too
 // hard, and the correction takes force away. At the flag it goes back to
-// what it was before the creep, and takes no more away after the slide.
+// what it was before the creep, and takes no more away after the slide
+// until the rail has carried the brake for a while.
 TEST(Controller, AtASlideTheAdaptiveCorrectionGoesBackToBeforeTheAxlesCrept) {
   PointMassLoop loop;
   loop.config.control.mode = bc::Mode::adaptive;
@@ -302,13 +303,20 @@ TEST(Controller, AtASlideTheAdaptiveCorrectionGoesBackToBeforeTheAxlesCrept) {
     }
     loop.advance(out);
   }
+  // The axles roll again, then creep once more without a slide being
+  // flagged: until the rail has held for adaptive_creep_release_s after the
+  // slide rule's hold, the correction takes no more force away.
   loop.sliding = false;
   loop.slip_mps = 0;
-  while (loop.time < 14) {
+  const double released_s = 7 + loop.config.control.slide_hold_s + loop.config.control.adaptive_creep_release_s;
+  while (loop.time < released_s) {
+    const bool creeps = loop.time >= 8.5 && loop.time < 9;
+    loop.slip_mps = creeps ? loop.slip_mps + 0.8 * loop.config.control.period_s : 0.0;
     const auto& out = controller.step(loop.inputs());
     ASSERT_GE(-out.status.beta_hat_final, before_creep - 0.02) << loop.time;
     loop.advance(out);
   }
+  while (loop.time < 14) loop.advance(controller.step(loop.inputs()));
   EXPECT_NEAR(loop.decel, controller.outputs().status.target_decel_mps2, 0.05) << "the weak train brakes at its target";
 }
 

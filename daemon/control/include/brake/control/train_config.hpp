@@ -104,8 +104,10 @@ struct ControlConfig {
   // A slide is flagged once an axle has crept away from the others, and the
   // creep reads as a train braking too hard: at a slide the estimate goes back
   // this far, and the correction from then on takes no force away beyond
-  // its value then.
+  // its value then, until no axle has slid for adaptive_creep_release_s; that
+  // bound then falls at the rate the other rises.
   double adaptive_creep_lookback_s = 1.0;
+  double adaptive_creep_release_s = 3.0;
   double adaptive_ed_lag_s = 0.15;        // how fast a traction unit follows its request
   // What the estimate does not explain (the cylinders' delivery, the lags) is
   // integrated over adaptive_trim_time_s, within +-adaptive_trim_limit_mps2.
