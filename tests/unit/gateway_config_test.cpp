@@ -139,6 +139,8 @@ TEST(GatewayConfig, ErrorsNameFileLineAndKey) {
             "gw.toml:5: train.cars[1].tare_mass_kg: between 1 t and 200 t");
   EXPECT_EQ(error_of("[control]\nadaptive_slide_recovery_mps3 = -0.1\n"),
             "gw.toml:2: control.adaptive_slide_recovery_mps3: 0 to 10 m/s^3");
+  EXPECT_EQ(error_of("[control]\nslide_hold_s = 1.0\nadaptive_creep_release_s = 0.5\n"),
+            "gw.toml:3: control.adaptive_creep_release_s: control.slide_hold_s to 60 s");
   EXPECT_EQ(error_of("[[train.cars]]\ntare_mass_kg = 30000\n"), "gw.toml:1: train.cars: car 1 needs motor = true|false");
   EXPECT_EQ(error_of("[[train.cars]]\nmotor = true\nwheels = 4\n"), "gw.toml:3: train.cars[0].wheels: unknown key");
   EXPECT_EQ(error_of("[load]\nair_spring_aw0_kpa = 600\n"),
