@@ -93,6 +93,11 @@ TEST_F(FaultInjection, ARandomFloodAtFullRateKeepsThePeriodAndTheRealSendersCoun
   Process flood({"timeout", "2", "cangen", kIface, "-g", "0", "-p", "5", "-I", "r", "-L", "r", "-D", "r"},
                 tmp("cangen"));
   flood.wait(10s);
+  // The recorder lags on a busy guest: the flood ends where it has read past
+  // the moment cangen exited, or a forged frame of ours read later counts as the gateway's.
+  const double flood_ended_s = bus_time_now_s();
+  ASSERT_TRUE(wait_for(bus_, [&](const std::vector<Seen>& f) { return !f.empty() && f.back().time_s > flood_ended_s; },
+                       5s));
   const auto after = bus_.size();
   finish(before, after);
   std::size_t foreign = 0;
