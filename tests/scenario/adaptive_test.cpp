@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <utility>
 
 #include "brake/plant/lockstep.hpp"
@@ -176,12 +175,11 @@ TEST(Adaptive, AfterAWetPatchTheTrainDoesNotOverBrakeOnTheDryRail) {
 // nominal 0.26). Held to what it was before the slide, it over-braked by
 // the gradient, 0.2 m/s^2, to the stop.
 TEST(Adaptive, AfterAWetPatchOnToAnUphillTheTrainFollowsItsTargetAgain) {
-  const std::string path = testing::TempDir() + "wet-patch-uphill.toml";
-  std::ofstream(path) << "name = \"wet-patch-uphill\"\n[train]\nload = \"AW3\"\ninitial_speed_kmh = 100\n"
-                         "[adhesion]\nmu = [[0, 0.25], [100, 0.25], [101, 0.06], [160, 0.06], [161, 0.25]]\n"
-                         "[track]\ngradient_per_mille = [[0, 0], [170, 0], [171, 20], [5000, 20]]\n"
-                         "[command]\nmode = \"service\"\nlevel = 100\n";
-  auto s = bpl::load_scenario(path);
+  auto s = bpl::parse_scenario("name = \"wet-patch-uphill\"\n[train]\nload = \"AW3\"\ninitial_speed_kmh = 100\n"
+                               "[adhesion]\nmu = [[0, 0.25], [100, 0.25], [101, 0.06], [160, 0.06], [161, 0.25]]\n"
+                               "[track]\ngradient_per_mille = [[0, 0], [170, 0], [171, 20], [5000, 20]]\n"
+                               "[command]\nmode = \"service\"\nlevel = 100\n",
+                               "wet-patch-uphill.toml");
   const auto worst_from_12s = [&](bc::Mode mode) {
     double worst = 0;
     for (const auto& p : bpl::run_lockstep(s, mode, brake::config::GatewayConfig{}, true).trace)
@@ -200,11 +198,10 @@ TEST(Adaptive, AfterAWetPatchOnToAnUphillTheTrainFollowsItsTargetAgain) {
 // for what EP gives by the lower of the reading and the cylinder's model.
 // Trusting the reading, this stop was 20 % long (nominal: 11 %, the bogie vents and is failed).
 TEST(Adaptive, ATransducerStuckHighDoesNotMakeABlendedStopShort) {
-  const std::string path = testing::TempDir() + "stuck-high-blended.toml";
-  std::ofstream(path) << "name = \"stuck-high-blended\"\n[train]\nload = \"AW2\"\ninitial_speed_kmh = 140\n"
-                         "ed_enabled = true\n[command]\nmode = \"service\"\nlevel = 100\n"
-                         "[actual]\npressure_sensor_stuck_kpa = { 2 = 600 }\n";
-  const auto s = bpl::load_scenario(path);
+  const auto s = bpl::parse_scenario("name = \"stuck-high-blended\"\n[train]\nload = \"AW2\"\ninitial_speed_kmh = 140\n"
+                                     "ed_enabled = true\n[command]\nmode = \"service\"\nlevel = 100\n"
+                                     "[actual]\npressure_sensor_stuck_kpa = { 2 = 600 }\n",
+                                     "stuck-high-blended.toml");
   const auto a = bpl::run_lockstep(s, bc::Mode::adaptive, brake::config::GatewayConfig{}).metrics;
   const auto n = bpl::run_lockstep(s, bc::Mode::nominal, brake::config::GatewayConfig{}).metrics;
   ASSERT_TRUE(a.stopped);
@@ -219,11 +216,10 @@ TEST(Adaptive, ATransducerStuckHighDoesNotMakeABlendedStopShort) {
 // 0.05 m/s^2 more force away just as EP had to make up for ED. The dip
 // itself (0.41 m/s^2 here, in every mode) is EP's dead time and fill.
 TEST(Adaptive, WhenATractionUnitTripsTheCorrectionTakesNoForceAway) {
-  const std::string path = testing::TempDir() + "ed-trip.toml";
-  std::ofstream(path) << "name = \"ed-trip\"\n[train]\nload = \"AW3\"\ninitial_speed_kmh = 140\n"
-                         "ed_enabled = true\n[command]\nmode = \"service\"\nlevel = 100\n"
-                         "[actual]\ned_trip_at_s = { 1 = 10 }\n";
-  auto s = bpl::load_scenario(path);
+  auto s = bpl::parse_scenario("name = \"ed-trip\"\n[train]\nload = \"AW3\"\ninitial_speed_kmh = 140\n"
+                               "ed_enabled = true\n[command]\nmode = \"service\"\nlevel = 100\n"
+                               "[actual]\ned_trip_at_s = { 1 = 10 }\n",
+                               "ed-trip.toml");
   for (unsigned seed = 1; seed <= 3; ++seed) {
     s.seed = seed;
     const auto a = bpl::run_lockstep(s, bc::Mode::adaptive, brake::config::GatewayConfig{}, true);
