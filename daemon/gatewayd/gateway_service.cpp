@@ -162,7 +162,18 @@ void GatewayService::interface_lost() {
 }
 
 void GatewayService::send(std::span<const proto::Frame> frames, double now_s) {
+  // Outputs later than a takeover time (the process was stopped between its
+  // step and its sends) may follow the partner's takeover: they would be a
+  // second master's. They are dropped; the next period's come at once.
+  const double stale_after_s = config_.redundancy.takeover_periods * period_s_;
   for (const auto& frame : frames) {
+    if (const double late_s = runtime::monotonic_s() - now_s; late_s > stale_after_s) {
+      unsigned long held = 0;
+      if (stale_log_.allow(now_s, held))
+        log_.warn("outputs of a period {} ms late not sent ({} such periods not logged)", std::lround(late_s * 1e3),
+                  held);
+      return;
+    }
     switch (channel_.send(frame)) {
       case SendResult::sent: break;
       case SendResult::queue_full: {

@@ -71,7 +71,7 @@ class GatewayService {
   std::uint16_t logged_flags_ = 0, previous_flags_ = 0, risen_since_log_ = 0;
   unsigned long onsets_since_log_ = 0;
   std::uint64_t logged_rejections_ = 0;
-  runtime::LogLimit fault_log_{1.0}, rejection_log_, bus_error_log_, tx_log_;
+  runtime::LogLimit fault_log_{1.0}, rejection_log_, bus_error_log_, tx_log_, stale_log_;
   double last_status_s_ = -1e300;
   double last_watchdog_s_ = 0;
   std::uint64_t periods_at_watchdog_ = 0;
