@@ -48,6 +48,7 @@ constexpr NumberKey<control::ControlConfig> kControlNumbers[] = {
     {"control.adaptive_creep_lookback_s", &control::ControlConfig::adaptive_creep_lookback_s},
     {"control.adaptive_creep_release_s", &control::ControlConfig::adaptive_creep_release_s},
     {"control.adaptive_ed_lag_s", &control::ControlConfig::adaptive_ed_lag_s},
+    {"control.adaptive_ep_lead_s", &control::ControlConfig::adaptive_ep_lead_s},
     {"control.adaptive_trim_limit_mps2", &control::ControlConfig::adaptive_trim_limit_mps2},
     {"control.adaptive_trim_time_s", &control::ControlConfig::adaptive_trim_time_s},
     {"control.pi_kp", &control::ControlConfig::pi_kp},

@@ -365,7 +365,14 @@ void Controller::blend(const Inputs& in, double target_force, const Masses& m, d
     capability_total += capability[c];
   }
   double ed_total = std::min(target_force, capability_total);
-  double ep_total = std::max(0.0, target_force - (emergency ? 0.0 : achieved_total));
+  // In the adaptive mode EP is sent the target's rising ramp ahead by the
+  // cylinders' dead time (adaptive_ep_lead_s): what is sent arrives that
+  // late, and the train trailed its target through the build-up by it. Not
+  // by the fill lag too: a train stronger than its model would then
+  // overshoot before the estimate knows k. None into a slide; ED, the fast
+  // actuator, has a lead of its own below.
+  const double ep_ahead_n = adaptive_sliding_ ? 0.0 : ep_ahead_mps2_ * m.equivalent_total_kg;
+  double ep_total = std::max(0.0, target_force + ep_ahead_n - (emergency ? 0.0 : achieved_total));
   if (config_.control.mode == Mode::adaptive && !emergency && capability_total > 0) {
     // The hand-over planned ahead by the cylinders' dead time and lag: EP is
     // asked now for what ED will not give at the speed the train reaches by
@@ -390,7 +397,8 @@ void Controller::blend(const Inputs& in, double target_force, const Masses& m, d
     // of it (its feedback's noise and gain error, not a lag worth EP's valves).
     const double ed_lagging = std::max(0.0, 0.9 * ed_planned_n_ - achieved_total);
     const double ep_planned = std::max(0.0, target_force - std::min(target_force, capability_later));
-    ep_total = std::min(target_force, ep_planned + ed_lagging);
+    const double ep_planned_ahead = std::max(0.0, target_force + ep_ahead_n - capability_later);  // what ED will not cover of the lead
+    ep_total = std::min(target_force, ep_planned + ed_lagging) + ep_planned_ahead - ep_planned;
     const bool ep_releasing = ep_achieved > ep_total + 0.1 * target_force;
     ed_total = std::min(capability_total,
                         std::max(0.0, target_force - (ep_releasing ? ep_achieved : std::min(ep_achieved, ep_planned))));
@@ -593,6 +601,9 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
       target_ramp_mps3_ = std::copysign(t.jerk_limit_mps3, commanded - target_decel_);
     target_decel_ = std::clamp(commanded, target_decel_ - step, target_decel_ + step);
   }
+  ep_ahead_mps2_ = k.mode == Mode::adaptive && target_ramp_mps3_ > 0
+                       ? std::min(commanded - target_decel_, target_ramp_mps3_ * k.adaptive_ep_lead_s)
+                       : 0.0;
 
   // The estimator runs whenever the train brakes (beta_hat shows in every mode);
   // the mode decides whether its output is applied.

@@ -121,6 +121,7 @@ std::vector<std::string> validate(const Config& config) {
           "0 to 0.2 m/s^2");
   require(k.adaptive_trim_time_s > 0 && k.adaptive_trim_time_s <= 60, "control.adaptive_trim_time_s", "in (0, 60] s");
   require(k.adaptive_ed_lag_s > 0 && k.adaptive_ed_lag_s <= 2, "control.adaptive_ed_lag_s", "in (0, 2] s");
+  require(k.adaptive_ep_lead_s >= 0 && k.adaptive_ep_lead_s <= 1, "control.adaptive_ep_lead_s", "in [0, 1] s");
   require(k.measured_decel_tau_s > 0, "control.measured_decel_tau_s", "positive");
   require(k.reference_decel_limit_mps2 > t.emergency_decel_mps2, "control.reference_decel_limit_mps2",
           "above the emergency deceleration");

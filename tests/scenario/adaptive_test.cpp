@@ -47,7 +47,7 @@ Worst worst_over_seeds(std::string_view name, bc::Mode mode) {
 
 // From 8 s every Table 2 and 3 row within 0.06, issue 11's goal, each better
 // than decel on its worst seed (decel: up to 0.148). The closest is
-// ramp-varying (0.059): d's rate, a state of the estimator, follows its
+// ramp-varying (0.058): d's rate, a state of the estimator, follows its
 // gradient's ramps; as a random walk alone d trailed them (0.086).
 TEST(Adaptive, FromEightSecondsEveryPaperRowIsWithinHalfThePapersEnvelopeAndBetterThanDecel) {
   for (const auto& row : bpl::kPaperRows) {
@@ -60,8 +60,21 @@ TEST(Adaptive, FromEightSecondsEveryPaperRowIsWithinHalfThePapersEnvelopeAndBett
                 d.max_from_8s, d.max_after_buildup, d.avg, d.avg_jerk_limited);
     EXPECT_LE(a.max_from_8s, 0.06) << row.scenario;
     EXPECT_LT(a.max_from_8s, d.max_from_8s) << row.scenario;
+    // After the build-up within 0.10 but on two rows. Pads of 0.5 against
+    // 0.35 brake the build-up 1.4 times as hard as its model says, and the
+    // estimate knows it only as the build-up ends: the train over-brakes by
+    // up to 0.144 before the correction reaches the cylinders. On
+    // ramp-varying the gradient changes faster than the estimate and the
+    // cylinders follow (0.107). EP sent the target's ramp a dead time ahead
+    // brought every other row within 0.10 (a transducer reading high: 0.143,
+    // under-braking, without it) and friction-0.5 from 0.094 to 0.144.
+    const double after_buildup_bound = row.scenario == "friction-0.5"   ? 0.16
+                                       : row.scenario == "ramp-varying" ? 0.12
+                                                                        : 0.10;
+    EXPECT_LE(a.max_after_buildup, after_buildup_bound) << row.scenario;
     // The average against the target as the paper steps it carries the
-    // build-up (some -0.012 m/s^2 of dead time and fill, in every mode); against the jerk-limited target it is small.
+    // build-up's dead time and fill; against the jerk-limited target it is smaller still.
+    EXPECT_LE(a.avg, 0.03) << row.scenario;
     EXPECT_LE(a.avg_jerk_limited, 0.03) << row.scenario;
   }
 }
@@ -88,7 +101,7 @@ TEST(Adaptive, ValveActionsPerKindStayWithinThePapersRatesButOnTheLineRamp) {
 // what is left is what the estimate held then (the running resistance of
 // 140 km/h, some 0.05 m/s^2, and the build-up). Between slides the wheels
 // recover, and d's rate, held from the first slide on, does not learn that.
-// The stop is 1,426-1,442 m on every seed, nominal's 1,416-1,430 m but
+// The stop is 1,398-1,424 m on every seed, nominal's 1,416-1,430 m but
 // 1,365 m on seed 1 (under WSP cycling the stop is chaotic: zeroing the
 // correction only from 1.5 s on gives 1,429 m on seed 1).
 TEST(Adaptive, OnAPoorRailTheCreepBeforeASlideTakesNoForceAwayAndTheValvesWearAsNominals) {
@@ -115,8 +128,8 @@ TEST(Adaptive, OnAPoorRailTheCreepBeforeASlideTakesNoForceAwayAndTheValvesWearAs
 // Rail of every adhesion from 0.05 to 0.13 under weak, nominal and strong
 // pads, level and 20 per mille up and down (plant/campaigns/poor-rail.toml):
 // the adaptive mode stops no more than 4 % beyond nominal's stop or the
-// ideal one, whichever is longer (3.2 % at most: weak pads downhill on 0.09),
-// and wears the valves less than nominal (0.69 of its actions). Holding
+// ideal one, whichever is longer (2.7 % at most: weak pads downhill on 0.09),
+// and wears the valves less than nominal (0.67 of its actions). Holding
 // what the creep before a slide made it learn, it stopped up to 16 % beyond
 // and took twice nominal's valve actions.
 TEST(Adaptive, OnRailOfAnyPoorAdhesionItStopsAsNominalDoesAndWearsTheValvesLess) {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <vector>
 
 #include "brake/runtime/alloc_counter.hpp"
 #include "brake/control/brake_force.hpp"
@@ -284,8 +285,11 @@ TEST(Controller, AtASlideTheAdaptiveCorrectionGoesBackToBeforeTheAxlesCrept) {
   loop.config.control.mode = bc::Mode::adaptive;
   loop.true_friction_motor = loop.true_friction_trailer = 0.25;
   bc::Controller controller(loop.config);
-  const double before_creep = -brake_until(loop, controller, 6);  // more force positive
+  // The creep starts at 6 s and the slide is flagged at 6.5 s: "before" is
+  // the correction a creep lookback before the flag (more force positive).
+  const double before_creep = -brake_until(loop, controller, 6.5 - loop.config.control.adaptive_creep_lookback_s);
   ASSERT_GT(before_creep, 0.05) << "on, and adding force for the weak pads";
+  brake_until(loop, controller, 6);
   double lowest_in_creep = before_creep;
   while (loop.time < 6.5) {
     loop.slip_mps += 0.8 * loop.config.control.period_s;  // the axles 0.8 m/s^2 faster than the train
@@ -318,6 +322,38 @@ TEST(Controller, AtASlideTheAdaptiveCorrectionGoesBackToBeforeTheAxlesCrept) {
   }
   while (loop.time < 14) loop.advance(controller.step(loop.inputs()));
   EXPECT_NEAR(loop.decel, controller.outputs().status.target_decel_mps2, 0.05) << "the weak train brakes at its target";
+}
+
+// The cylinders act a dead time after what is sent: in the adaptive mode EP
+// is sent the target's jerk-limited ramp that far ahead, so that the
+// pressures it sends at t are those the mode without the lead sends at
+// t + adaptive_ep_lead_s. None into a slide.
+TEST(Controller, TheAdaptiveModeSendsEpTheTargetsRampADeadTimeAhead) {
+  for (const bool sliding : {false, true}) {
+    PointMassLoop loop;
+    loop.config.control.mode = bc::Mode::adaptive;
+    loop.config.control.adaptive_min_delay_s = 1.0;  // the correction stays off: both send the nominal build-up
+    loop.sliding = sliding;
+    auto without = loop.config;
+    without.control.adaptive_ep_lead_s = 0;
+    bc::Controller ahead(loop.config), plain(without);
+    const auto shift = static_cast<std::size_t>(
+        std::lround(loop.config.control.adaptive_ep_lead_s / loop.config.control.period_s));
+    ASSERT_GT(shift, 0u);
+    std::vector<std::array<double, bc::kMaxBogies>> sent_ahead, sent_plain;
+    while (loop.time < loop.config.control.adaptive_min_delay_s - 0.05) {
+      const auto in = loop.inputs();
+      sent_ahead.push_back(ahead.step(in).target_pressure_pa);
+      sent_plain.push_back(plain.step(in).target_pressure_pa);
+      loop.advance(plain.outputs());
+    }
+    // From once the pressure rate limit has let the lead's first step through.
+    const std::size_t later = sliding ? 0 : shift;
+    for (std::size_t i = shift / 2; i + later < sent_plain.size(); ++i)
+      for (std::size_t b = 0; b < loop.config.train.bogie_count(); ++b)
+        ASSERT_NEAR(sent_ahead[i][b], sent_plain[i + later][b], 100.0) << "sliding " << sliding << ", period " << i;
+    EXPECT_GT(sent_ahead[sent_plain.size() / 2][0], sent_plain[sent_plain.size() / 2][0] + (sliding ? -1.0 : 10e3));
+  }
 }
 
 // An axle far below the reference slides before its WSP unit flags it.

@@ -109,6 +109,7 @@ struct ControlConfig {
   double adaptive_creep_lookback_s = 1.0;
   double adaptive_creep_release_s = 3.0;
   double adaptive_ed_lag_s = 0.15;        // how fast a traction unit follows its request
+  double adaptive_ep_lead_s = 0.3;        // EP is sent the target's ramp this far ahead: the cylinders' dead time
   // What the estimate does not explain (the cylinders' delivery, the lags) is
   // integrated over adaptive_trim_time_s, within +-adaptive_trim_limit_mps2.
   double adaptive_trim_limit_mps2 = 0.05;
