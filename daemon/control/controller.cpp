@@ -367,11 +367,12 @@ void Controller::blend(const Inputs& in, double target_force, const Masses& m, d
   double ed_total = std::min(target_force, capability_total);
   // In the adaptive mode EP is sent the target's rising ramp ahead by the
   // cylinders' dead time (adaptive_ep_lead_s): what is sent arrives that
-  // late, and the train trailed its target through the build-up by it. Not
-  // by the fill lag too: a train stronger than its model would then
-  // overshoot before the estimate knows k. None into a slide; ED, the fast
-  // actuator, has a lead of its own below.
-  const double ep_ahead_n = adaptive_sliding_ ? 0.0 : ep_ahead_mps2_ * m.equivalent_total_kg;
+  // late, and without the lead the train trails its target through the
+  // build-up by it. Not by the fill lag too: a train stronger than its model
+  // would then overshoot before the estimate knows k. None into a slide, nor
+  // degraded (nominal); ED, the fast actuator, has a lead of its own below.
+  const double ep_ahead_n =
+      adaptive_sliding_ || out_.status.degraded ? 0.0 : ep_ahead_mps2_ * m.equivalent_total_kg;
   double ep_total = std::max(0.0, target_force + ep_ahead_n - (emergency ? 0.0 : achieved_total));
   if (config_.control.mode == Mode::adaptive && !emergency && capability_total > 0) {
     // The hand-over planned ahead by the cylinders' dead time and lag: EP is

@@ -65,9 +65,9 @@ TEST(Adaptive, FromEightSecondsEveryPaperRowIsWithinHalfThePapersEnvelopeAndBett
     // estimate knows it only as the build-up ends: the train over-brakes by
     // up to 0.144 before the correction reaches the cylinders. On
     // ramp-varying the gradient changes faster than the estimate and the
-    // cylinders follow (0.107). EP sent the target's ramp a dead time ahead
-    // brought every other row within 0.10 (a transducer reading high: 0.143,
-    // under-braking, without it) and friction-0.5 from 0.094 to 0.144.
+    // cylinders follow (0.107). Without EP's lead on the target's ramp
+    // friction-0.5 is within 0.10, and a transducer reading high leaves the
+    // train 0.143 short instead.
     const double after_buildup_bound = row.scenario == "friction-0.5"   ? 0.16
                                        : row.scenario == "ramp-varying" ? 0.12
                                                                         : 0.10;

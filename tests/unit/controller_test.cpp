@@ -327,32 +327,47 @@ TEST(Controller, AtASlideTheAdaptiveCorrectionGoesBackToBeforeTheAxlesCrept) {
 // The cylinders act a dead time after what is sent: in the adaptive mode EP
 // is sent the target's jerk-limited ramp that far ahead, so that the
 // pressures it sends at t are those the mode without the lead sends at
-// t + adaptive_ep_lead_s. None into a slide.
+// t + adaptive_ep_lead_s. None into a slide, and none once a lost feedback
+// has degraded the mode to nominal.
 TEST(Controller, TheAdaptiveModeSendsEpTheTargetsRampADeadTimeAhead) {
-  for (const bool sliding : {false, true}) {
+  enum class Case { rolling, sliding, degraded };
+  for (const auto c : {Case::rolling, Case::sliding, Case::degraded}) {
     PointMassLoop loop;
     loop.config.control.mode = bc::Mode::adaptive;
     loop.config.control.adaptive_min_delay_s = 1.0;  // the correction stays off: both send the nominal build-up
-    loop.sliding = sliding;
+    loop.sliding = c == Case::sliding;
     auto without = loop.config;
     without.control.adaptive_ep_lead_s = 0;
     bc::Controller ahead(loop.config), plain(without);
-    const auto shift = static_cast<std::size_t>(
-        std::lround(loop.config.control.adaptive_ep_lead_s / loop.config.control.period_s));
+    const double period_s = loop.config.control.period_s;
+    const auto shift = static_cast<std::size_t>(std::lround(loop.config.control.adaptive_ep_lead_s / period_s));
     ASSERT_GT(shift, 0u);
     std::vector<std::array<double, bc::kMaxBogies>> sent_ahead, sent_plain;
+    bool degraded = false;
     while (loop.time < loop.config.control.adaptive_min_delay_s - 0.05) {
-      const auto in = loop.inputs();
+      auto in = loop.inputs();
+      if (c == Case::degraded) in.bogies[1].pressure_valid = false;
       sent_ahead.push_back(ahead.step(in).target_pressure_pa);
+      degraded = ahead.outputs().status.degraded;
       sent_plain.push_back(plain.step(in).target_pressure_pa);
       loop.advance(plain.outputs());
     }
-    // From once the pressure rate limit has let the lead's first step through.
-    const std::size_t later = sliding ? 0 : shift;
-    for (std::size_t i = shift / 2; i + later < sent_plain.size(); ++i)
-      for (std::size_t b = 0; b < loop.config.train.bogie_count(); ++b)
-        ASSERT_NEAR(sent_ahead[i][b], sent_plain[i + later][b], 100.0) << "sliding " << sliding << ", period " << i;
-    EXPECT_GT(sent_ahead[sent_plain.size() / 2][0], sent_plain[sent_plain.size() / 2][0] + (sliding ? -1.0 : 10e3));
+    ASSERT_EQ(degraded, c == Case::degraded);
+    // Compared from once the pressure rate limit has let the lead's first
+    // step through (or, degraded, has taken it away again).
+    const std::size_t later = c == Case::rolling ? shift : 0;
+    const std::size_t from =
+        c == Case::degraded ? static_cast<std::size_t>(std::lround((loop.config.control.ride_through_s + 0.1) / period_s))
+                            : shift / 2;
+    ASSERT_LT(from + later + 10, sent_plain.size());
+    for (std::size_t i = from; i + later < sent_plain.size(); ++i) {
+      for (std::size_t b = 0; b < loop.config.train.bogie_count(); ++b) {
+        ASSERT_NEAR(sent_ahead[i][b], sent_plain[i + later][b], 100.0) << static_cast<int>(c) << ", period " << i;
+      }
+    }
+    if (c == Case::rolling) {
+      EXPECT_GT(sent_ahead[from][0], sent_plain[from][0] + 10e3);
+    }
   }
 }
 
