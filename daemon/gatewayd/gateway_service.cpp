@@ -4,6 +4,7 @@
 #include <cinttypes>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 
 #include "brake/proto/busload.hpp"
 #include "brake/proto/catalogue.hpp"
@@ -162,10 +163,13 @@ void GatewayService::interface_lost() {
 }
 
 void GatewayService::send(std::span<const proto::Frame> frames, double now_s) {
-  // Outputs later than a takeover time (the process was stopped between its
-  // step and its sends) may follow the partner's takeover: they would be a
-  // second master's. They are dropped; the next period's come at once.
-  const double stale_after_s = config_.redundancy.takeover_periods * period_s_;
+  // With a partner, outputs later than a takeover time (the process was
+  // stopped between its step and its sends) may follow its takeover: they
+  // would be a second master's. They are dropped; the next period's come at
+  // once. A single gateway sends them: they are the newest there are, and
+  // dropping them would skip E2E counters that the bogie units check.
+  const double stale_after_s = config_.redundancy.enabled ? config_.redundancy.takeover_periods * period_s_
+                                                          : std::numeric_limits<double>::infinity();
   for (const auto& frame : frames) {
     if (const double late_s = runtime::monotonic_s() - now_s; late_s > stale_after_s) {
       unsigned long held = 0;
