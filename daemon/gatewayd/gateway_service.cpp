@@ -4,7 +4,6 @@
 #include <cinttypes>
 #include <cstdio>
 #include <cstring>
-#include <limits>
 
 #include "brake/proto/busload.hpp"
 #include "brake/proto/catalogue.hpp"
@@ -168,10 +167,10 @@ void GatewayService::send(std::span<const proto::Frame> frames, double now_s) {
   // would be a second master's. They are dropped; the next period's come at
   // once. A single gateway sends them: they are the newest there are, and
   // dropping them would skip E2E counters that the bogie units check.
-  const double stale_after_s = config_.redundancy.enabled ? config_.redundancy.takeover_periods * period_s_
-                                                          : std::numeric_limits<double>::infinity();
+  const bool drop_late = config_.redundancy.enabled;
+  const double stale_after_s = config_.redundancy.takeover_periods * period_s_;
   for (const auto& frame : frames) {
-    if (const double late_s = runtime::monotonic_s() - now_s; late_s > stale_after_s) {
+    if (const double late_s = drop_late ? runtime::monotonic_s() - now_s : 0.0; late_s > stale_after_s) {
       unsigned long held = 0;
       if (stale_log_.allow(now_s, held))
         log_.warn("outputs of a period {} ms late not sent ({} such periods not logged)", std::lround(late_s * 1e3),
