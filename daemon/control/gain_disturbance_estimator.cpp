@@ -65,7 +65,8 @@ void GainDisturbanceEstimator::update(double speed_mps, double nominal_decel_mps
   const double y = (speed_filtered_ - speed_mps) * g / ((1 - g) * dt_s);
   const Eigen::RowVector4d h(nominal_filtered_, disturbance_regressor_, 1 - disturbance_regressor_, -rate_regressor_);
   // Correct with this period's filtered deceleration.
-  const double s = (h * p_ * h.transpose())(0, 0) + c_.measurement_sd_mps2 * c_.measurement_sd_mps2;
+  const double noise_mps2 = c_.lambda_per_s * c_.speed_noise_mps;
+  const double s = (h * p_ * h.transpose())(0, 0) + noise_mps2 * noise_mps2;
   const Eigen::Vector4d k = p_ * h.transpose() / s;
   x_ += k * (y - (h * x_)(0, 0));
   p_ = (Eigen::Matrix4d::Identity() - k * h) * p_;

@@ -47,8 +47,8 @@ Worst worst_over_seeds(std::string_view name, bc::Mode mode) {
 
 // From 8 s every Table 2 and 3 row within 0.06, issue 11's goal, each better
 // than decel on its worst seed (decel: up to 0.148). The closest is
-// ramp-varying (0.058): d's rate, a state of the estimator, follows its
-// gradient's ramps; as a random walk alone d trailed them (0.086).
+// ramp-varying (0.056): d's rate, a state of the estimator, follows its
+// gradient's ramps; as a random walk alone d trailed them (0.066).
 TEST(Adaptive, FromEightSecondsEveryPaperRowIsWithinHalfThePapersEnvelopeAndBetterThanDecel) {
   for (const auto& row : bpl::kPaperRows) {
     if (row.scenario.starts_with("antiskid") || row.scenario.starts_with("ato")) continue;
@@ -63,12 +63,12 @@ TEST(Adaptive, FromEightSecondsEveryPaperRowIsWithinHalfThePapersEnvelopeAndBett
     // After the build-up within 0.10 but on two rows. Pads of 0.5 against
     // 0.35 brake the build-up 1.4 times as hard as its model says, and the
     // estimate knows it only as the build-up ends: the train over-brakes by
-    // up to 0.144 before the correction reaches the cylinders. On
+    // up to 0.120 before the correction reaches the cylinders. On
     // ramp-varying the gradient changes faster than the estimate and the
-    // cylinders follow (0.107). Without EP's lead on the target's ramp
+    // cylinders follow (0.104). Without EP's lead on the target's ramp
     // friction-0.5 is within 0.10, and a transducer reading high leaves the
-    // train 0.143 short instead.
-    const double after_buildup_bound = row.scenario == "friction-0.5"   ? 0.16
+    // train 0.114 short instead.
+    const double after_buildup_bound = row.scenario == "friction-0.5"   ? 0.14
                                        : row.scenario == "ramp-varying" ? 0.12
                                                                         : 0.10;
     EXPECT_LE(a.max_after_buildup, after_buildup_bound) << row.scenario;
@@ -101,9 +101,8 @@ TEST(Adaptive, ValveActionsPerKindStayWithinThePapersRatesButOnTheLineRamp) {
 // what is left is what the estimate held then (the running resistance of
 // 140 km/h, some 0.05 m/s^2, and the build-up). Between slides the wheels
 // recover, and d's rate, held from the first slide on, does not learn that.
-// The stop is 1,398-1,424 m on every seed, nominal's 1,416-1,430 m but
-// 1,365 m on seed 1 (under WSP cycling the stop is chaotic: zeroing the
-// correction only from 1.5 s on gives 1,429 m on seed 1).
+// The stop is 1,359-1,427 m, nominal's 1,416-1,430 m but 1,365 m on seed 1
+// (under WSP cycling the stop is chaotic).
 TEST(Adaptive, OnAPoorRailTheCreepBeforeASlideTakesNoForceAwayAndTheValvesWearAsNominals) {
   unsigned adaptive_valves = 0, nominal_valves = 0;
   double most_taken_away = 0;
@@ -128,8 +127,8 @@ TEST(Adaptive, OnAPoorRailTheCreepBeforeASlideTakesNoForceAwayAndTheValvesWearAs
 // Rail of every adhesion from 0.05 to 0.13 under weak, nominal and strong
 // pads, level and 20 per mille up and down (plant/campaigns/poor-rail.toml):
 // the adaptive mode stops no more than 4 % beyond nominal's stop or the
-// ideal one, whichever is longer (2.7 % at most: weak pads downhill on 0.09),
-// and wears the valves less than nominal (0.67 of its actions). Holding
+// ideal one, whichever is longer (3.4 % at most), and wears the valves
+// less than nominal (0.62 of its actions). Holding
 // what the creep before a slide made it learn, it stopped up to 16 % beyond
 // and took twice nominal's valve actions.
 TEST(Adaptive, OnRailOfAnyPoorAdhesionItStopsAsNominalDoesAndWearsTheValvesLess) {
@@ -250,7 +249,7 @@ TEST(Adaptive, WhenATractionUnitTripsTheCorrectionTakesNoForceAway) {
 // is sent the target's ramps ahead by its lag. On ato-1 the worst moment is
 // the step from 0.7 to 0.9 m/s^2 at 50 km/h: ED is at its limit there, and
 // the 0.2 s jerk-limited ramp is over before EP's dead time (0.3 s) is
-// (0.136, decel 0.176).
+// (0.135, decel 0.176).
 TEST(Adaptive, AtoStopsFollowTheJerkLimitedTargetCloserThanDecel) {
   for (const auto& [name, bound] : {std::pair{"ato-1", 0.14}, std::pair{"ato-2", 0.10}}) {
     const auto s = bpl::find_scenario(name, BRAKE_SOURCE_DIR "/plant/scenarios");

@@ -308,11 +308,11 @@ TEST(Controller, AtASlideTheAdaptiveCorrectionGoesBackToBeforeTheAxlesCrept) {
     loop.advance(out);
   }
   // The axles roll again, then creep once more without a slide being
-  // flagged: until the rail has held for adaptive_creep_release_s after the
-  // slide rule's hold, the correction takes no more force away.
+  // flagged: until no axle has slid for adaptive_creep_release_s, the
+  // correction takes no more force away.
   loop.sliding = false;
   loop.slip_mps = 0;
-  const double released_s = 7 + loop.config.control.slide_hold_s + loop.config.control.adaptive_creep_release_s;
+  const double released_s = 7 + loop.config.control.adaptive_creep_release_s;
   while (loop.time < released_s) {
     const bool creeps = loop.time >= 8.5 && loop.time < 9;
     loop.slip_mps = creeps ? loop.slip_mps + 0.8 * loop.config.control.period_s : 0.0;

@@ -25,10 +25,12 @@
 namespace brake::control {
 
 struct GainDisturbanceConfig {
-  double lambda_per_s = 2.0;         // the filter on both sides
+  double lambda_per_s = 3.5;         // the filter on both sides
   double gain_walk_per_sqrt_s = 0.01;
   double disturbance_walk_mps2_per_sqrt_s = 0.05;
-  double measurement_sd_mps2 = 0.02; // speed noise through the filter, correlated: an honest bound
+  // The speed's noise, correlated, as an honest bound: y = lambda (v_f - v)
+  // carries it times lambda, so that a faster filter is not trusted more.
+  double speed_noise_mps = 0.01;
   double initial_gain_sd = 0.3;
   double initial_disturbance_sd_mps2 = 0.3;
   double initial_start_sd_mps2 = 0.1;  // c: one speed sample's noise through lambda, the deceleration before

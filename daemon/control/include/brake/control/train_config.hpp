@@ -90,7 +90,7 @@ struct ControlConfig {
   double slide_slip_ratio = 0.02;   //   reference slides, whether or not its WSP unit flags it yet
   double ride_through_s = 0.5;      // unusable feedback shorter than this keeps beta_hat (a late frame is not a new brake)
   // The adaptive mode (gain_disturbance_estimator.hpp): a = k u + d estimated, u = (target - d) / k applied.
-  double adaptive_lambda_per_s = 2.0;     // its filter on speed and nominal deceleration
+  double adaptive_lambda_per_s = 3.5;     // its filter on speed and nominal deceleration
   double adaptive_min_delay_s = 0.5;      // applied no earlier than this after initiation ...
   double adaptive_settled_sd_mps2 = 0.1;  // ... and once the command it gives is this certain
   double adaptive_dead_zone_mps2 = 0.03;  // the estimate applied moves when it is off by this at the target ...
