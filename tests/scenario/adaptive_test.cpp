@@ -63,13 +63,13 @@ TEST(Adaptive, FromEightSecondsEveryPaperRowIsWithinHalfThePapersEnvelopeAndBett
     // After the build-up within 0.10 but on two rows. Pads of 0.5 against
     // 0.35 brake the build-up 1.4 times as hard as its model says, and the
     // estimate knows it only as the build-up ends: the train over-brakes by
-    // up to 0.120 before the correction reaches the cylinders. On
+    // up to 0.106 before the correction reaches the cylinders. On
     // ramp-varying the gradient changes faster than the estimate and the
-    // cylinders follow (0.104). Without EP's lead on the target's ramp
+    // cylinders follow (0.101). Without EP's lead on the target's ramp
     // friction-0.5 is within 0.10, and a transducer reading high leaves the
-    // train 0.114 short instead.
-    const double after_buildup_bound = row.scenario == "friction-0.5"   ? 0.14
-                                       : row.scenario == "ramp-varying" ? 0.12
+    // train 0.096 short instead.
+    const double after_buildup_bound = row.scenario == "friction-0.5"   ? 0.12
+                                       : row.scenario == "ramp-varying" ? 0.11
                                                                         : 0.10;
     EXPECT_LE(a.max_after_buildup, after_buildup_bound) << row.scenario;
     // The average against the target as the paper steps it carries the
@@ -101,7 +101,7 @@ TEST(Adaptive, ValveActionsPerKindStayWithinThePapersRatesButOnTheLineRamp) {
 // what is left is what the estimate held then (the running resistance of
 // 140 km/h, some 0.05 m/s^2, and the build-up). Between slides the wheels
 // recover, and d's rate, held from the first slide on, does not learn that.
-// The stop is 1,359-1,427 m, nominal's 1,416-1,430 m but 1,365 m on seed 1
+// The stop is 1,411-1,425 m, nominal's 1,416-1,430 m but 1,365 m on seed 1
 // (under WSP cycling the stop is chaotic).
 TEST(Adaptive, OnAPoorRailTheCreepBeforeASlideTakesNoForceAwayAndTheValvesWearAsNominals) {
   unsigned adaptive_valves = 0, nominal_valves = 0;
@@ -127,7 +127,7 @@ TEST(Adaptive, OnAPoorRailTheCreepBeforeASlideTakesNoForceAwayAndTheValvesWearAs
 // Rail of every adhesion from 0.05 to 0.13 under weak, nominal and strong
 // pads, level and 20 per mille up and down (plant/campaigns/poor-rail.toml):
 // the adaptive mode stops no more than 4 % beyond nominal's stop or the
-// ideal one, whichever is longer (3.4 % at most), and wears the valves
+// ideal one, whichever is longer (3.7 % at most), and wears the valves
 // less than nominal (0.62 of its actions). Holding
 // what the creep before a slide made it learn, it stopped up to 16 % beyond
 // and took twice nominal's valve actions.

@@ -92,7 +92,7 @@ struct ControlConfig {
   // The adaptive mode (gain_disturbance_estimator.hpp): a = k u + d estimated, u = (target - d) / k applied.
   double adaptive_lambda_per_s = 3.5;     // its filter on speed and nominal deceleration
   double adaptive_min_delay_s = 0.5;      // applied no earlier than this after initiation ...
-  double adaptive_settled_sd_mps2 = 0.1;  // ... and once the command it gives is this certain
+  double adaptive_settled_sd_mps2 = 0.12;  // ... and once the command it gives is this certain
   double adaptive_dead_zone_mps2 = 0.03;  // the estimate applied moves when it is off by this at the target ...
   double adaptive_inner_dead_zone_mps2 = 0.01;  // ... or by this for adaptive_inner_time_s
   double adaptive_inner_time_s = 2.0;
