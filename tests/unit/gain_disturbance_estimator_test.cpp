@@ -208,3 +208,46 @@ TEST(GainDisturbanceEstimator, RolledBackToBeforeACreepTheEstimateIsTheTrainsAga
   EXPECT_LT(rolled_back, 0.02);
   EXPECT_GT(kept, 0.2);
 }
+
+namespace {
+
+// How much the command for 1 m/s^2 wanders over 5-20 s of a steady brake
+// (k = 1, d = 0) under white speed noise, the filter at `lambda_per_s`.
+double command_wander(double lambda_per_s, double speed_noise_mps) {
+  bc::GainDisturbanceConfig config;
+  config.lambda_per_s = lambda_per_s;
+  config.speed_noise_mps = speed_noise_mps;
+  bc::GainDisturbanceEstimator e(config, kDt);
+  brake::plant::GaussianNoise noise(3);
+  double v = 30, t = 0, sum = 0, sum_sq = 0;
+  int n = 0;
+  e.reset(v, 0);
+  while (t < 20) {
+    const double u0 = build_up(t), u1 = build_up(t + kDt);
+    v -= 0.5 * (u0 + u1) * kDt;
+    t += kDt;
+    e.update(v + 0.005 * noise(), u1, kDt);
+    if (t < 5) continue;
+    const double command = e.bounded(0.5, 2.0, 1.0).nominal_for(1.0);
+    sum += command;
+    sum_sq += command * command;
+    ++n;
+  }
+  return std::sqrt(std::max(0.0, sum_sq / n - (sum / n) * (sum / n)));
+}
+
+}  // namespace
+
+// y = lambda (v_f - v) carries the speed's noise times lambda: weighed so, a
+// filter twice as fast wanders about as much as the slower one (valve wear
+// alike), where weighed as a fixed measurement noise it wanders more.
+TEST(GainDisturbanceEstimator, AFasterFilterIsNotTrustedMoreThanItsNoise) {
+  const bc::GainDisturbanceConfig defaults;
+  const double slow = command_wander(2.0, defaults.speed_noise_mps);
+  const double fast = command_wander(4.0, defaults.speed_noise_mps);
+  const double fast_fixed_noise = command_wander(4.0, defaults.speed_noise_mps / 2);  // 0.02 m/s^2 as at lambda 2
+  std::printf("command's wander at lambda 2: %.4f, at 4: %.4f, at 4 with the noise of 2: %.4f m/s^2\n", slow, fast,
+              fast_fixed_noise);
+  EXPECT_LT(fast, 1.3 * slow);
+  EXPECT_GT(fast_fixed_noise, 1.3 * fast);
+}
