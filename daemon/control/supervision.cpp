@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace brake::control {
 
@@ -26,13 +27,24 @@ BogieSupervision::BogieSupervision(const SupervisionConfig& config, double perio
     : c_(config),
       dt_(period_s),
       dead_periods_(std::min(kDelaySlots - 1, static_cast<std::size_t>(std::lround(config.cylinder_dead_time_s / period_s)))),
-      lag_gain_(1 - std::exp(-period_s / config.cylinder_tau_s)) {}
+      lag_gain_(1 - std::exp(-period_s / config.cylinder_tau_s)) {
+  unread_s_.fill(std::numeric_limits<double>::infinity());
+}
 
 void BogieSupervision::update(bool braking, std::size_t bogies, const std::array<double, kMaxBogies>& targets_pa,
                               const std::array<double, kMaxBogies>& measured_pa, const std::bitset<kMaxBogies>& measured,
                               const std::bitset<kMaxBogies>& wsp_active, const std::bitset<kMaxBogies>& backup) noexcept {
   const std::size_t delayed = (head_ + kDelaySlots - dead_periods_) % kDelaySlots;
   for (std::size_t b = 0; b < bogies && b < kMaxBogies; ++b) {
+    // A reading back after longer than the dead time (this unit's bus was
+    // down, or it has just started): what the bogie was sent meanwhile is not
+    // known here, so its model starts again from where the cylinder is.
+    if (measured[b] && unread_s_[b] >= c_.cylinder_dead_time_s) {
+      history_[b].fill(measured_pa[b]);
+      expected_[b] = measured_pa[b];
+      off_s_[b] = 0;
+    }
+    unread_s_[b] = measured[b] ? 0 : unread_s_[b] + dt_;
     history_[b][head_] = targets_pa[b];
     // The model of a bogie that works: the target a dead time ago, through the cylinder's lag.
     expected_[b] += (history_[b][delayed] - expected_[b]) * lag_gain_;
@@ -48,11 +60,11 @@ void BogieSupervision::update(bool braking, std::size_t bogies, const std::array
       if (off_s_[b] >= c_.bogie_time_s) failed_[b] = true;
       continue;
     }
-    // A WSP dump is meant to miss the target, and without a reading there is nothing to judge.
-    if (wsp_active[b] || !measured[b]) {
-      off_s_[b] = 0;
-      continue;
-    }
+    // A WSP dump is meant to miss the target. Without a reading there is
+    // nothing to judge, but a reading that drops out now and then does not
+    // clear the time either.
+    if (wsp_active[b]) off_s_[b] = 0;
+    if (wsp_active[b] || !measured[b]) continue;
     // Beyond the band for the time fails it; a bogie many bands off (cut out,
     // a burst hose) sooner, in proportion: at twice the band the time, at seven a sixth of it.
     const double off = std::abs(measured_pa[b] - expected_[b]);

@@ -417,3 +417,22 @@ TEST(HotStandby, AStandbyWhoseBusWasDownForASecondMidBrakeStaysStandbyAndFailsNo
   EXPECT_EQ(down.b_failed_bogies, 0);
   EXPECT_FALSE(down.b.outputs().status.faults.bogie_fault);
 }
+
+TEST(HotStandby, AStandbyDeafWhileTheTargetsMoveJudgesTheBogiesFromTheirReadingsWhenItHearsAgain) {
+  // While its bus is down the standby knows neither the master's targets nor
+  // the cylinders' pressures. Through the build-up, and in decel mode on
+  // friction 0.5 when the correction comes in at 4 s, they move by hundreds of kPa.
+  bpl::Scenario friction;
+  friction.friction_preset = false;
+  friction.friction_at_zero = 0.5;
+  friction.initial_speed_mps = 60 / 3.6;
+  for (const double from_s : {0.3, 0.6, 1.0, 1.4, 2.0, 3.5, 4.0}) {
+    TwoGateways down(friction, bc::Mode::decel);
+    down.b_deaf_from_s = from_s;
+    down.b_deaf_until_s = from_s + 1.0;
+    down.run();
+    ASSERT_TRUE(down.train.model.finished());
+    EXPECT_EQ(down.b.redundancy().role(), bg::Role::standby);
+    EXPECT_EQ(down.b_failed_bogies, 0) << "deaf from " << from_s << " s";
+  }
+}

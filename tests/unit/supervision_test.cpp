@@ -125,6 +125,30 @@ TEST(BogieSupervision, ACutOutALeakAndABackupAreFailedWsPDumpsAreNot) {
   EXPECT_FALSE(b.s.failed().any());
 }
 
+TEST(BogieSupervision, AReadingBackAfterLongerThanTheDeadTimeRestartsTheModelAShorterGapDoesNot) {
+  Bogies b;
+  Cylinder followed, cut_out;
+  double cut_out_failed_at = -1;
+  for (int k = 0; k < periods(6); ++k) {
+    const double t = k * kDt;
+    // Bogie 1 follows 400 kPa, but for 1 s from 1 s this unit neither reads it
+    // nor knows its target (its bus is down; what it last knew was 100 kPa).
+    const bool deaf = t >= 1 && t < 2;
+    b.have[0] = !deaf;
+    b.target[0] = t < 2 ? 100e3 : 400e3;
+    b.measured[0] = followed.step(t < 1 ? 100e3 : 400e3, k);
+    // Bogie 2 is cut out, and its reading drops out for two periods in every twenty.
+    b.have[1] = k % 20 >= 2;
+    b.target[1] = 400e3;
+    b.measured[1] = cut_out.step(0, k);
+    b.update();
+    ASSERT_FALSE(b.s.failed()[0]) << "at " << t << " s";
+    if (cut_out_failed_at < 0 && b.s.failed()[1]) cut_out_failed_at = t;
+  }
+  EXPECT_GT(cut_out_failed_at, 0);
+  EXPECT_LT(cut_out_failed_at, 1.0) << "short gaps keep the model: far off, sooner than the time";
+}
+
 TEST(LoadPlausibility, ALoopNeedingMoreThanTheMarginMoreForceThanTheReadingSaysIsLatchedUntilStandstill) {
   const bc::SupervisionConfig c;  // 25 % for 3 s
   bc::LoadPlausibility p(c, kDt);

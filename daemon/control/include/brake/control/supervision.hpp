@@ -35,6 +35,7 @@ class DecelSupervision {
 // time and lag) for longer than the time, outside WSP activity, or that
 // reports its local backup for that time, is failed until the next release. Far beyond
 // the band the time shortens in proportion: n bands off, a (n - 1)th of it.
+// A reading back after longer than the dead time restarts the model from it.
 class BogieSupervision {
  public:
   BogieSupervision(const SupervisionConfig& config, double period_s) noexcept;
@@ -55,6 +56,7 @@ class BogieSupervision {
   std::array<std::array<double, kDelaySlots>, kMaxBogies> history_{};
   std::size_t head_ = 0;
   std::array<double, kMaxBogies> expected_{}, off_s_{};
+  std::array<double, kMaxBogies> unread_s_;  // how long without a reading; at start as if never read
   std::bitset<kMaxBogies> failed_;
 };
 
