@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <optional>
 
 #include "brake/gateway/gateway.hpp"
 #include "brake/plant/train_bus.hpp"
@@ -280,6 +281,44 @@ TEST(TrainBus, BogieUnitsGoToBackupWhenTargetsAreOlderThan25ms) {
   // The feedback frame says so.
   const auto frames = train.bus.frames(train.model, true);
   EXPECT_EQ(decode(frames[1]).values[bp::bogie_feedback::backup_active], 1);
+}
+
+TEST(Gateway, AGatewayRestartedMidBrakeTakesTheLoopBackWithoutReleasingTheBrake) {
+  // As systemd restarts a killed daemon: 0.5 s without a gateway at 6 s (the
+  // bogie units brake on their local backup), then a new one. Started from
+  // nothing, its jerk and pressure rate limits would first release the
+  // cylinders (there: 1.03 down to 0.73 m/s^2).
+  Train train;
+  std::optional<bg::Gateway> gateway(std::in_place, train.config, bg::Timeouts{});
+  const long kSteps = std::lround(kPeriod / bpl::TrainModel::kStep);
+  const std::size_t bogies = train.config.train.bogie_count();
+  double restart_s = 0, at_restart = 0, least_after = 1e9;
+  std::array<double, bp::kMaxBogies> pressure_at_restart{}, least_pressure_after{};
+  least_pressure_after.fill(1e9);
+  for (long step = 0; train.model.time_s() < 12; ++step) {
+    const double now = train.model.time_s();
+    if (step % kSteps == 0 && (now < 6.0 || now >= 6.5)) {
+      if (now >= 6.5 && restart_s == 0) {
+        restart_s = now;
+        at_restart = train.model.decel_mps2();
+        for (std::size_t b = 0; b < bogies; ++b) pressure_at_restart[b] = train.model.cylinder_pressure_pa(b);
+        gateway.emplace(train.config, bg::Timeouts{});
+      }
+      train.send_to(*gateway, now);
+      for (const auto& f : gateway->step(now)) train.bus.receive(f, now);
+    }
+    if (restart_s > 0 && now < restart_s + 3) {
+      least_after = std::min(least_after, train.model.decel_mps2());
+      for (std::size_t b = 0; b < bogies; ++b)
+        least_pressure_after[b] = std::min(least_pressure_after[b], train.model.cylinder_pressure_pa(b));
+    }
+    train.model.step(train.bus.targets(now));
+  }
+  ASSERT_GT(restart_s, 0);
+  EXPECT_GT(least_after, 0.95 * at_restart) << "decelerating at " << at_restart << " m/s^2 on backup";
+  for (std::size_t b = 0; b < bogies; ++b)
+    EXPECT_GT(least_pressure_after[b], 0.9 * pressure_at_restart[b]) << "bogie " << b + 1;
+  EXPECT_FALSE(gateway->outputs().status.faults.bogie_fault) << "its cylinders were where they were read";
 }
 
 // Hot standby in lockstep: two gateways hear the train and each other (a
