@@ -596,15 +596,18 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   // Started (or restarted by systemd) while the train brakes on the bogie
   // units' local backup: the jerk limit goes on from the deceleration the
   // cylinders and ED give now, and each braking bogie's rate limit from its
-  // cylinder, so that taking the loop back does not first release the brake.
-  // (Below the return spring's pressure a cylinder gives no force: nothing to keep.)
+  // cylinder, so that taking the loop back does not first release the brake;
+  // its supervision's model starts there too. Only a bogie that says it is on
+  // backup: a transducer stuck high at start is not a brake to keep. (Below
+  // the return spring's pressure a cylinder gives no force: nothing to keep.)
   if (!started_ && pressures_ok) {
     started_ = true;
     const double spring_pa = t.brake.spring_force_n / t.brake.cylinder_area_m2;
     bool applied = false;
     for (std::size_t b = 0; b < t.bogie_count(); ++b)
-      if (in.bogies[b].cylinder_pressure_pa > spring_pa) {
+      if (in.bogies[b].backup_active && in.bogies[b].cylinder_pressure_pa > spring_pa) {
         out_.target_pressure_pa[b] = std::min(in.bogies[b].cylinder_pressure_pa, t.max_cylinder_pressure_pa);
+        bogie_supervision_.start_from(b, in.bogies[b].cylinder_pressure_pa);
         applied = true;
       }
     if (applied && braking && !emergency) target_decel_ = nominal / m.equivalent_total_kg;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 namespace brake::control {
 
@@ -27,8 +26,13 @@ BogieSupervision::BogieSupervision(const SupervisionConfig& config, double perio
     : c_(config),
       dt_(period_s),
       dead_periods_(std::min(kDelaySlots - 1, static_cast<std::size_t>(std::lround(config.cylinder_dead_time_s / period_s)))),
-      lag_gain_(1 - std::exp(-period_s / config.cylinder_tau_s)) {
-  unread_s_.fill(std::numeric_limits<double>::infinity());
+      lag_gain_(1 - std::exp(-period_s / config.cylinder_tau_s)) {}
+
+void BogieSupervision::start_from(std::size_t bogie, double pressure_pa) noexcept {
+  if (bogie >= kMaxBogies) return;
+  history_[bogie].fill(pressure_pa);
+  expected_[bogie] = pressure_pa;
+  off_s_[bogie] = 0;
 }
 
 void BogieSupervision::update(bool braking, std::size_t bogies, const std::array<double, kMaxBogies>& targets_pa,
@@ -37,13 +41,9 @@ void BogieSupervision::update(bool braking, std::size_t bogies, const std::array
   const std::size_t delayed = (head_ + kDelaySlots - dead_periods_) % kDelaySlots;
   for (std::size_t b = 0; b < bogies && b < kMaxBogies; ++b) {
     // A reading back after longer than the dead time (this unit's bus was
-    // down, or it has just started): what the bogie was sent meanwhile is not
-    // known here, so its model starts again from where the cylinder is.
-    if (measured[b] && unread_s_[b] >= c_.cylinder_dead_time_s) {
-      history_[b].fill(measured_pa[b]);
-      expected_[b] = measured_pa[b];
-      off_s_[b] = 0;
-    }
+    // down): what the bogie was sent meanwhile is not known here, so its
+    // model starts again from where the cylinder is.
+    if (measured[b] && unread_s_[b] >= c_.cylinder_dead_time_s) start_from(b, measured_pa[b]);
     unread_s_[b] = measured[b] ? 0 : unread_s_[b] + dt_;
     history_[b][head_] = targets_pa[b];
     // The model of a bogie that works: the target a dead time ago, through the cylinder's lag.

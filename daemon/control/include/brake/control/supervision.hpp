@@ -44,6 +44,8 @@ class BogieSupervision {
   void update(bool braking, std::size_t bogies, const std::array<double, kMaxBogies>& targets_pa,
               const std::array<double, kMaxBogies>& measured_pa, const std::bitset<kMaxBogies>& measured,
               const std::bitset<kMaxBogies>& wsp_active, const std::bitset<kMaxBogies>& backup) noexcept;
+  // The model of a bogie from a cylinder at this pressure, as if it had held it for ever.
+  void start_from(std::size_t bogie, double pressure_pa) noexcept;
   const std::bitset<kMaxBogies>& failed() const noexcept { return failed_; }
   double expected_pa(std::size_t bogie) const noexcept { return expected_[bogie]; }
 
@@ -56,7 +58,7 @@ class BogieSupervision {
   std::array<std::array<double, kDelaySlots>, kMaxBogies> history_{};
   std::size_t head_ = 0;
   std::array<double, kMaxBogies> expected_{}, off_s_{};
-  std::array<double, kMaxBogies> unread_s_;  // how long without a reading; at start as if never read
+  std::array<double, kMaxBogies> unread_s_{};  // how long without a reading
   std::bitset<kMaxBogies> failed_;
 };
 
