@@ -28,7 +28,8 @@ bp::GatewayMode wire_mode(control::Mode mode) noexcept {
 Gateway::Gateway(const control::Config& config, const Timeouts& timeouts, const RedundancyConfig& redundancy)
     : controller_(config),
       inputs_(controller_.config().train, timeouts),
-      redundancy_(redundancy, controller_.config().control.period_s) {}
+      redundancy_(redundancy, controller_.config().control.period_s),
+      startup_s_(4 * timeouts.feedback_s) {}
 
 void Gateway::receive(const proto::Frame& frame, double now_s) noexcept {
   if (const auto a = bp::find_address(frame.id, frame.extended); a && a->message->sender == bp::Sender::gateway)
@@ -115,8 +116,13 @@ std::span<const proto::Frame> Gateway::step(double now_s) noexcept {
 
   const auto& out = controller_.step(inputs_.snapshot(now_s));
   const auto& train = controller_.config().train;
+  // Started while the bogie units brake on their local backup (a restart by
+  // systemd), the first targets start from their cylinders: none go out
+  // before every cylinder has been read, or the start-up time has passed.
+  if (first_step_s_ < 0) first_step_s_ = now_s;
+  const bool started = controller_.started() || now_s - first_step_s_ >= startup_s_;
   std::size_t n = 0;
-  for (std::size_t c = 0; c < train.car_count && redundancy_.sends_targets(); ++c) {
+  for (std::size_t c = 0; c < train.car_count && started && redundancy_.sends_targets(); ++c) {
     namespace t = bp::car_target;
     std::array<double, t::count> v{};
     v[t::bogie1_target_pressure] = out.target_pressure_pa[bp::bogie_instance(c, 0)];

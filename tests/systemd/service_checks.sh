@@ -114,19 +114,28 @@ cat "$results/plant.err"
 check "brake-plant stopped the train (exit 0)" test "$plant_rc" = 0
 check "its bogie units braked on local backup meanwhile" grep -q 'periods braked on local backup' "$results/plant.err"
 # The restart (a gap of more than 0.3 s in GatewayStatus): was there backup
-# braking in the gap, and how long after the new instance's first frame did
-# every bogie leave backup?
+# braking in the gap, how long after the new instance's first frame did
+# every bogie leave backup, and what was the least cylinder pressure in the
+# second after it, against each cylinder's at the restart?
 awk '{ t = substr($1, 2, length($1) - 2) + 0 }
-  $4 == "GatewayStatus" { if (last != "" && t - last > 0.3) { n++; start[n] = t; gap[n] = t - last; saw[n] = lastbackup > last; pending = n } last = t }
+  $4 == "GatewayStatus" { if (last != "" && t - last > 0.3) { n++; start[n] = t; gap[n] = t - last; saw[n] = lastbackup > last; pending = n
+      least[n] = 9; for (k in pressure) at[n, k] = pressure[k] } last = t }
   $4 ~ /^BogieFeedback_/ { state[$4] = /backup_active=1/; if (state[$4]) lastbackup = t
+    if (match($0, /cylinder_pressure=[0-9.e+-]+/)) pressure[$4] = substr($0, RSTART + 18, RLENGTH - 18) + 0
+    if (n && t - start[n] <= 1 && at[n, $4] > 50e3 && pressure[$4] / at[n, $4] < least[n]) least[n] = pressure[$4] / at[n, $4]
     if (pending) { all = 1; for (k in state) if (state[k]) all = 0; if (all) { resume[pending] = t - start[pending]; pending = 0 } } }
-  END { for (i = 1; i <= n; i++) printf "%.2f %d %s\n", gap[i], saw[i], (i in resume) ? sprintf("%.3f", resume[i]) : "never" }' \
+  END { for (i = 1; i <= n; i++) printf "%.2f %d %s %.2f\n", gap[i], saw[i], (i in resume) ? sprintf("%.3f", resume[i]) : "never", least[i] }' \
   "$results/restarts.txt" >"$results/restarts.gaps"
-echo "restarts seen on the bus (gap s, backup in the gap, s until every bogie followed again):"; cat "$results/restarts.gaps"
+echo "restarts seen on the bus (gap s, backup in the gap, s until every bogie followed again, least pressure in the second after over that at the restart):"
+cat "$results/restarts.gaps"
 check "the restart is seen on the bus, once" test "$(wc -l <"$results/restarts.gaps")" = 1
-while read -r gap saw resume; do
+while read -r gap saw resume least; do
   check "gap of $gap s: the bogie units braked on backup" test "$saw" = 1
   check "gap of $gap s: closed loop back within 1 s ($resume s)" awk -v r="$resume" 'BEGIN { exit !(r != "never" && r <= 1.0) }'
+  # Backup gives the nominal pressure, as the new instance does before its
+  # correction: taking the loop back must not release the cylinders first.
+  check "gap of $gap s: no cylinder released in taking the loop back (least $least of its pressure)" \
+    awk -v l="$least" 'BEGIN { exit !(l >= 0.8 && l < 9) }'
 done <"$results/restarts.gaps"
 
 echo "== stop =="

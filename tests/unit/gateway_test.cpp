@@ -285,9 +285,10 @@ TEST(TrainBus, BogieUnitsGoToBackupWhenTargetsAreOlderThan25ms) {
 
 TEST(Gateway, AGatewayRestartedMidBrakeTakesTheLoopBackWithoutReleasingTheBrake) {
   // As systemd restarts a killed daemon: 0.5 s without a gateway at 6 s (the
-  // bogie units brake on their local backup), then a new one. Started from
-  // nothing, its jerk and pressure rate limits would first release the
-  // cylinders (there: 1.03 down to 0.73 m/s^2).
+  // bogie units brake on their local backup), then a new one, whose first
+  // period comes before it has heard the train. Started from nothing, its
+  // jerk and pressure rate limits would first release the cylinders (there:
+  // 1.03 down to 0.73 m/s^2).
   Train train;
   std::optional<bg::Gateway> gateway(std::in_place, train.config, bg::Timeouts{});
   const long kSteps = std::lround(kPeriod / bpl::TrainModel::kStep);
@@ -303,9 +304,12 @@ TEST(Gateway, AGatewayRestartedMidBrakeTakesTheLoopBackWithoutReleasingTheBrake)
         at_restart = train.model.decel_mps2();
         for (std::size_t b = 0; b < bogies; ++b) pressure_at_restart[b] = train.model.cylinder_pressure_pa(b);
         gateway.emplace(train.config, bg::Timeouts{});
+        for (const auto& f : gateway->step(now))
+          EXPECT_NE(decode(f).message->kind, bp::MessageKind::car_target) << "no target before every cylinder is read";
+      } else {
+        train.send_to(*gateway, now);
+        for (const auto& f : gateway->step(now)) train.bus.receive(f, now);
       }
-      train.send_to(*gateway, now);
-      for (const auto& f : gateway->step(now)) train.bus.receive(f, now);
     }
     if (restart_s > 0 && now < restart_s + 3) {
       least_after = std::min(least_after, train.model.decel_mps2());

@@ -106,6 +106,8 @@ class Controller {
   void follow(std::size_t bogie, double target_pressure_pa) noexcept;
   const Config& config() const noexcept { return config_; }
   const Outputs& outputs() const noexcept { return out_; }
+  // Every cylinder has been read once: a restart mid-brake has taken over from the bogie units' backup.
+  bool started() const noexcept { return started_; }
 
  private:
   struct Masses {

@@ -69,6 +69,8 @@ class Gateway {
   std::uint8_t health_counter_ = 0;
   std::uint8_t supervision_counter_ = 0;
   std::uint16_t fault_flags_ = 0;
+  double startup_s_;                 // targets wait this long at most for every cylinder's first reading
+  double first_step_s_ = -1;
   std::array<proto::Frame, kMaxOutputFrames> frames_{};
 };
 
