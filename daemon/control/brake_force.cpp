@@ -9,6 +9,8 @@ double bogie_force_n(const BrakeEquipment& e, double friction, double pressure_p
   return e.cylinders_per_bogie * per_cylinder * e.brake_ratio * e.efficiency * friction;
 }
 
+double spring_pressure_pa(const BrakeEquipment& e) noexcept { return e.spring_force_n / e.cylinder_area_m2; }
+
 double bogie_pressure_pa(const BrakeEquipment& e, double friction, double force_n) noexcept {
   if (!(force_n > 0)) return 0.0;
   const double k = e.cylinders_per_bogie * e.brake_ratio * e.efficiency * friction;

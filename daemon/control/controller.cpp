@@ -482,7 +482,7 @@ void Controller::blend(const Inputs& in, double target_force, const Masses& m, d
   // between 0 and the spring pressure at every period (valve wear: an ATO
   // stop took 1,170 valve actions, a service stop 200).
   const bool prefill = target_force > 0 && !emergency && capability_total > 0;
-  const double spring_pa = t.brake.spring_force_n / t.brake.cylinder_area_m2;
+  const double spring_pa = spring_pressure_pa(t.brake);
   for (std::size_t b = 0; b < kMaxBogies; ++b) {
     double pressure = 0;
     if (b < bogies) {
@@ -602,7 +602,7 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   // the return spring's pressure a cylinder gives no force: nothing to keep.)
   if (!started_ && pressures_ok) {
     started_ = true;
-    const double spring_pa = t.brake.spring_force_n / t.brake.cylinder_area_m2;
+    const double spring_pa = spring_pressure_pa(t.brake);
     bool applied = false;
     for (std::size_t b = 0; b < t.bogie_count(); ++b)
       if (in.bogies[b].backup_active && in.bogies[b].cylinder_pressure_pa > spring_pa) {
