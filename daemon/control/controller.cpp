@@ -168,7 +168,7 @@ double Controller::disturbance_correction(bool braking, bool usable, bool slidin
 // certain (the build-up excites k and d apart), from 0.5 s, and at the
 // latest after decel's delay.
 double Controller::adaptive_correction(bool braking, bool usable, bool sliding, double speed, double nominal_decel,
-                                       double span_s) noexcept {
+                                       double ed_decel, double span_s) noexcept {
   const auto& k = config_.control;
   if (!braking) {
     adaptive_running_ = adaptive_on_ = adaptive_slid_ = adaptive_sliding_ = false;
@@ -202,9 +202,11 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
     // its limit, it would read as a train braking too hard or too little.
     if (slide_starts) adaptive_.roll_back(adaptive_past_.front().estimator);
     if (sliding) adaptive_.hold_rate();
-    adaptive_.update(speed, nominal_decel, span_s, !sliding && reference_.tracking());
+    adaptive_.update(speed, nominal_decel, ed_decel, span_s, !sliding && reference_.tracking());
     adaptive_time_s_ += span_s;
   }
+  // ED's and EP's gains differ: the command is made at ED's present share of the brake.
+  const double ed_share = nominal_decel > 0 ? std::clamp(ed_decel / nominal_decel, 0.0, 1.0) : 0.0;
   if (adaptive_time_s_ >= adaptive_past_due_s_) {
     std::shift_left(adaptive_past_.begin(), adaptive_past_.end(), 1);
     adaptive_past_.back() = {adaptive_, adaptive_final_};
@@ -215,7 +217,7 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
   // 1/k^2), and waiting for it would leave the train that needs the most
   // correction with none.
   if (!adaptive_on_ && (adaptive_time_s_ < k.adaptive_min_delay_s ||
-                        (adaptive_.command_sd(target_decel_) > k.adaptive_settled_sd_mps2 &&
+                        (adaptive_.command_sd(target_decel_, ed_share) > k.adaptive_settled_sd_mps2 &&
                          adaptive_time_s_ < k.delay_s)))
     return 0;
   const double target = adaptive_target_;
@@ -227,7 +229,7 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
   // the dead zone, or for less by the inner band for a while (a residual that
   // stays); for more force by the inner band at once: within the dead zone
   // the train may brake a little too hard, never too little.
-  const double more = now.nominal_for(target) - adaptive_held_.nominal_for(target);
+  const double more = now.nominal_for(target, ed_share) - adaptive_held_.nominal_for(target, ed_share);
   adaptive_drift_s_ = -more > k.adaptive_inner_dead_zone_mps2 ? adaptive_drift_s_ + dt_ : 0.0;
   const bool moves = more > k.adaptive_inner_dead_zone_mps2 || -more > k.adaptive_dead_zone_mps2 ||
                      adaptive_drift_s_ >= k.adaptive_inner_time_s;
@@ -239,12 +241,12 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
   // explain: the cylinders delivering less than sent, the lags. Integrated
   // slowly, bounded, and never while an axle slides.
   if (!sliding) {
-    const double unexplained = target_decel_ - (now.gain * nominal_decel + now.disturbance_mps2);
+    const double unexplained = target_decel_ - (now.gain_at(ed_share) * nominal_decel + now.disturbance_mps2);
     adaptive_trim_ = std::clamp(adaptive_trim_ + unexplained * dt_ / k.adaptive_trim_time_s,
                                 -k.adaptive_trim_limit_mps2, k.adaptive_trim_limit_mps2);
   }
   adaptive_on_ = true;
-  double raw = std::clamp(adaptive_held_.nominal_for(target) - target + adaptive_trim_, -k.beta_limit_mps2,
+  double raw = std::clamp(adaptive_held_.nominal_for(target, ed_share) - target + adaptive_trim_, -k.beta_limit_mps2,
                           k.beta_limit_mps2);
   // As decel's hold rule: no more force into a slide, and no less than before
   // it. And once the rail has slid in this application it is known to be
@@ -364,7 +366,9 @@ void Controller::blend(const Inputs& in, double target_force, const Masses& m, d
     capability[c] = std::max(0.0, std::min(t.ed_capability_per_motor_car(speed), finite_or(ed.available_n, 0.0)));
     capability_total += capability[c];
   }
-  double ed_total = std::min(target_force, capability_total);
+  // ED's share is of the target ahead by its own lag (ed_ahead_mps2_), EP's by the cylinders'.
+  const double ed_target_force = std::max(0.0, target_force + ed_ahead_mps2_ * m.equivalent_total_kg);
+  double ed_total = std::min(ed_target_force, capability_total);
   // In the adaptive mode EP is sent the target's rising ramp ahead by the
   // cylinders' dead time (adaptive_ep_lead_s): what is sent arrives that
   // late, and without the lead the train trails its target through the
@@ -401,8 +405,8 @@ void Controller::blend(const Inputs& in, double target_force, const Masses& m, d
     const double ep_planned_ahead = std::max(0.0, target_force + ep_ahead_n - capability_later);  // what ED will not cover of the lead
     ep_total = std::min(target_force, ep_planned + ed_lagging) + ep_planned_ahead - ep_planned;
     const bool ep_releasing = ep_achieved > ep_total + 0.1 * target_force;
-    ed_total = std::min(capability_total,
-                        std::max(0.0, target_force - (ep_releasing ? ep_achieved : std::min(ep_achieved, ep_planned))));
+    ed_total = std::min(capability_total, std::max(0.0, ed_target_force - (ep_releasing ? ep_achieved
+                                                                                       : std::min(ep_achieved, ep_planned))));
   }
   // The traction units follow their request with a lag: in the adaptive
   // mode, once its correction is on, ED is sent the target's jerk-limited
@@ -646,10 +650,16 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   } else if (k.mode == Mode::adaptive) {
     s.degraded = lost;
     // The target the cylinders will meet: where the train will be when what is sent now arrives.
-    const double anticipated = emergency ? 0.0
-                                         : commanded_decel(cmd, std::max(0.0, speed - target_decel_ * cylinder_lead_s_)) -
-                                               commanded_decel(cmd, speed);
-    adaptive_target_ = target_decel_ + (sliding ? std::min(0.0, anticipated) : anticipated);  // no more force into a slide
+    // ED acts after its own lag, not the cylinders': it is sent the target
+    // ahead by that, or the force EP is asked for early would come from ED
+    // at once (a dip where the target starts to fall in blended braking).
+    const auto ahead = [&](double lead_s) {
+      const double anticipated =
+          emergency ? 0.0 : commanded_decel(cmd, std::max(0.0, speed - target_decel_ * lead_s)) - commanded_decel(cmd, speed);
+      return sliding ? std::min(0.0, anticipated) : anticipated;  // no more force into a slide
+    };
+    adaptive_target_ = target_decel_ + ahead(cylinder_lead_s_);
+    ed_ahead_mps2_ = ahead(k.adaptive_ed_lag_s) - (adaptive_target_ - target_decel_);
     double ed_expected = 0;
     for (std::size_t c = 0; c < t.car_count; ++c) {
       ed_expected_n_[c] += (out_.ed_request_n[c] - ed_expected_n_[c]) * ed_lag_gain_;
@@ -670,7 +680,8 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
       ep_expected += bogie_force_n(t.brake, bogie_friction(b), pressure);
     }
     const double u = (ep_expected + ed_expected) / m.equivalent_total_kg;
-    correction = adaptive_correction(braking && !emergency, usable, sliding, rolling_mean_speed_mps_, u, span_s) +
+    correction = adaptive_correction(braking && !emergency, usable, sliding, rolling_mean_speed_mps_, u,
+                                     ed_expected / m.equivalent_total_kg, span_s) +
                  adaptive_target_ - target_decel_;
   }
   if (s.degraded) mode = Mode::nominal;

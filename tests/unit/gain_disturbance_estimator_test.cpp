@@ -36,7 +36,7 @@ Truth estimate(double k, double d, double seconds, double noise_mps, std::uint64
     const double u0 = build_up(t), u1 = build_up(t + kDt);
     v -= (k * 0.5 * (u0 + u1) + d) * kDt;
     t += kDt;
-    e.update(v + noise_mps * noise(), u1, kDt);
+    e.update(v + noise_mps * noise(), u1, 0, kDt);
   }
   Eigen::internal::set_is_malloc_allowed(true);
   return {e.gain(), e.disturbance_mps2()};
@@ -75,7 +75,7 @@ double disturbance_stray(const bc::GainDisturbanceConfig& config, double offset_
     const double u0 = build_up(t), u1 = build_up(t + kDt);
     v -= (0.5 * (u0 + u1) - 0.1) * kDt;
     t += kDt;
-    e.update(v, u1, kDt);
+    e.update(v, u1, 0, kDt);
     worst = std::max(worst, std::abs(e.disturbance_mps2() + 0.1));
   }
   end = {e.gain(), e.disturbance_mps2()};
@@ -110,7 +110,7 @@ TEST(GainDisturbanceEstimator, TheCommandMakesTheTargetAndIsCertainOnlyOnceExcit
     const double u0 = build_up(t), u1 = build_up(t + kDt);
     v -= (0.8 * 0.5 * (u0 + u1) + 0.1) * kDt;
     t += kDt;
-    e.update(v, u1, kDt);
+    e.update(v, u1, 0, kDt);
   }
   // With k = 0.8 and d = 0.1, a target of 1.0 m/s^2 needs u = (1.0 - 0.1) / 0.8.
   EXPECT_NEAR(e.bounded(0.5, 2.0, 1.0).nominal_for(1.0), 1.125, 0.01);
@@ -118,6 +118,49 @@ TEST(GainDisturbanceEstimator, TheCommandMakesTheTargetAndIsCertainOnlyOnceExcit
   EXPECT_LT(e.command_sd(1.0), 0.05);
   // Bounded: a gain it may not believe is clamped.
   EXPECT_NEAR(e.bounded(0.9, 2.0, 1.0).nominal_for(1.0), (1.0 - e.disturbance_mps2()) / 0.9, 1e-12);
+}
+
+namespace {
+
+// A blended stop from high speed: ED (0.3 m/s^2 of u, its capability there)
+// builds up in 0.3 s, EP (the other 0.7) after the cylinders' dead time over
+// 1.5 s; then ED's share grows to 0.6 over 2..10 s (its capability as the
+// train slows). Pads stronger than the model (EP's gain 1.3), a traction unit
+// whose feedback reads 9 % high (ED's gain 0.92), d = 0.05. What the estimate
+// says the train does on EP alone (the hand-over at the end of the stop)
+// against the truth, 1.3 u + d. Told nothing of ED's part, it is the model
+// with one gain for both.
+double all_ep_error(bool told_ed) {
+  bc::GainDisturbanceEstimator e(bc::GainDisturbanceConfig{}, kDt);
+  auto ed_share = [](double at) { return 0.3 + 0.3 * std::clamp((at - 2) / 8, 0.0, 1.0); };
+  auto ed = [&](double at) { return std::min(at / 0.3, 1.0) * ed_share(at); };
+  auto ep = [&](double at) { return build_up(at) * (1 - ed_share(at)); };
+  auto a = [&](double at) { return 1.3 * ep(at) + 0.92 * ed(at) + 0.05; };
+  double v = 30, t = 0;
+  e.reset(v, 0);
+  Eigen::internal::set_is_malloc_allowed(false);
+  while (t < 12) {
+    v -= 0.5 * (a(t) + a(t + kDt)) * kDt;
+    t += kDt;
+    e.update(v, ep(t) + ed(t), told_ed ? ed(t) : 0.0, kDt);
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  const auto now = e.bounded(0.5, 2.0, 1.0);
+  return now.gain_at(0) + now.disturbance_mps2 - 1.35;
+}
+
+}  // namespace
+
+// One gain for both is right at the share it was learnt at only: at the
+// hand-over it is wrong by the difference of the gains times EP's new share.
+// ED's gain of its own is learnt mostly in the build-up, where ED is there
+// before EP; a slow change of the share looks much like a gradient's.
+TEST(GainDisturbanceEstimator, EdAndEpHaveGainsOfTheirOwnLearntAsEdsShareChanges) {
+  const double error = all_ep_error(true);
+  const double one_gain_error = all_ep_error(false);
+  std::printf("on EP alone the estimate is off by %+.3f m/s^2, with one gain for both %+.3f\n", error, one_gain_error);
+  EXPECT_LT(one_gain_error, -0.15);  // about (1.3 - 0.92) x 0.6, the share it ends at
+  EXPECT_LT(std::abs(error), 0.5 * std::abs(one_gain_error));  // measured: -0.087 against -0.230
 }
 
 namespace {
@@ -134,7 +177,7 @@ double ramp_lag(const bc::GainDisturbanceConfig& config, bool hold_rate) {
     const double u0 = build_up(t), u1 = build_up(t + kDt);
     v -= (0.5 * (u0 + u1) + 0.5 * (d(t) + d(t + kDt))) * kDt;
     t += kDt;
-    e.update(v, u1, kDt);
+    e.update(v, u1, 0, kDt);
   }
   return d(t) - e.disturbance_mps2();
 }
@@ -169,7 +212,7 @@ TEST(GainDisturbanceEstimator, ASlideLeavesNothingInTheEstimateWhenItLearnsAgain
     const double u0 = build_up(t), u1 = build_up(t + kDt);
     v -= (slides ? 0.5 : 0.5 * (u0 + u1)) * kDt;
     t += kDt;
-    e.update(v, u1, kDt, !slides);
+    e.update(v, u1, 0, kDt, !slides);
     if (t >= 6) worst_after = std::max(worst_after, std::abs(e.gain() + e.disturbance_mps2() - 1.0));
   }
   std::printf("the deceleration at u = 1 after the slide is off by at most %.3f\n", worst_after);
@@ -197,7 +240,7 @@ TEST(GainDisturbanceEstimator, RolledBackToBeforeACreepTheEstimateIsTheTrainsAga
         EXPECT_EQ(e.gain(), before_creep.gain());
         EXPECT_EQ(e.disturbance_mps2(), before_creep.disturbance_mps2());
       }
-      e.update(train - slip, u1, kDt, !slides);
+      e.update(train - slip, u1, 0, kDt, !slides);
       if (t > 4.5) worst = std::max(worst, std::abs(e.gain() + e.disturbance_mps2() - 1.0));
     }
     return worst;
@@ -226,7 +269,7 @@ double command_wander(double lambda_per_s, double speed_noise_mps) {
     const double u0 = build_up(t), u1 = build_up(t + kDt);
     v -= 0.5 * (u0 + u1) * kDt;
     t += kDt;
-    e.update(v + 0.005 * noise(), u1, kDt);
+    e.update(v + 0.005 * noise(), u1, 0, kDt);
     if (t < 5) continue;
     const double command = e.bounded(0.5, 2.0, 1.0).nominal_for(1.0);
     sum += command;

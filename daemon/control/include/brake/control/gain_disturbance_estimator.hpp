@@ -19,6 +19,12 @@
 // random walk of its own, and the filter's memory lags it by r times the
 // memory's mean age m (m -> 1/lambda), a fourth regressor:
 //   y = k * u_f + d * (1 - exp(-lambda t)) + c * exp(-lambda t) - r * m.
+// ED and EP are not wrong alike: pad friction scales EP alone, a traction
+// unit's feedback gain ED alone, the mass both. So ED has a gain of its own,
+// k + e, a fifth state with u_ed (ED's part of u) as its regressor:
+//   y = k * u_f + e * u_ed_f + d * (1 - exp(-lambda t)) + ...
+// e is learnt whenever ED's share of the brake changes (its capability with
+// speed), so that the hand-over to EP does not find a gain that was ED's.
 // Eigen's fixed-size matrices: no heap. Pure.
 #include <Eigen/Core>
 
@@ -36,12 +42,20 @@ struct GainDisturbanceConfig {
   double initial_start_sd_mps2 = 0.1;  // c: one speed sample's noise through lambda, the deceleration before
   double rate_walk_mps3_per_sqrt_s = 0.02;
   double initial_rate_sd_mps3 = 0.01;
+  // ED's gain k + e: its own spread, and the part it shares with EP's (the
+  // mass: a load reading's error scales both). e walks as k does.
+  double initial_ed_gain_sd = 0.2;
+  double initial_shared_gain_sd = 0.15;
 };
 
-// An estimate of k and d, and the nominal deceleration that gives a target by it.
+// An estimate of k, ED's gain and d, and the nominal deceleration that gives
+// a target by it when ED gives ed_share of that nominal deceleration.
 struct GainDisturbance {
-  double gain = 1, disturbance_mps2 = 0;
-  double nominal_for(double target_mps2) const noexcept { return (target_mps2 - disturbance_mps2) / gain; }
+  double gain = 1, disturbance_mps2 = 0, ed_gain = 1;
+  double gain_at(double ed_share) const noexcept { return gain + (ed_gain - gain) * ed_share; }
+  double nominal_for(double target_mps2, double ed_share = 0) const noexcept {
+    return (target_mps2 - disturbance_mps2) / gain_at(ed_share);
+  }
 };
 
 class GainDisturbanceEstimator {
@@ -49,11 +63,13 @@ class GainDisturbanceEstimator {
   GainDisturbanceEstimator(const GainDisturbanceConfig& config, double period_s) noexcept;
   // Braking starts: the train runs at `speed` under nominal deceleration u; k = 1, d = 0 with the initial uncertainty.
   void reset(double speed_mps, double nominal_decel_mps2) noexcept;
-  // One period: the train's speed and its nominal deceleration u; dt_s may span a gap.
+  // One period: the train's speed, its nominal deceleration u and ED's part of
+  // it (0 without ED); dt_s may span a gap.
   // Without `learn` (an axle slides: the rail, not the cylinders, sets the force)
   // the estimate holds; after a pause as long as the filters' memory they
   // start afresh once it learns again.
-  void update(double speed_mps, double nominal_decel_mps2, double dt_s, bool learn = true) noexcept;
+  void update(double speed_mps, double nominal_decel_mps2, double ed_decel_mps2, double dt_s,
+              bool learn = true) noexcept;
 
   // From now on d moves by its random walk alone (after a slide: the rail sets the deceleration, and
   // what d does between slides is the wheels recovering, not a gradient's rate).
@@ -63,25 +79,27 @@ class GainDisturbanceEstimator {
   void roll_back(const GainDisturbanceEstimator& earlier) noexcept;
 
   double gain() const noexcept { return x_(0); }
+  double ed_gain() const noexcept { return x_(0) + x_(4); }
   double disturbance_mps2() const noexcept { return x_(1); }
-  Eigen::Matrix2d covariance() const noexcept { return p_.topLeftCorner<2, 2>(); }
   // The estimate within bounds it may be believed in (a failed sensor cannot make k tiny).
   GainDisturbance bounded(double gain_lo, double gain_hi, double disturbance_limit_mps2) const noexcept;
   // The standard deviation of the nominal deceleration that gives `target` by the estimate.
-  double command_sd(double target_mps2) const noexcept;
+  double command_sd(double target_mps2, double ed_share = 0) const noexcept;
 
  private:
-  void restart_filters(double speed_mps, double nominal_decel_mps2) noexcept;
+  void restart_filters(double speed_mps, double nominal_decel_mps2, double ed_decel_mps2) noexcept;
   // A state back to 0 with this prior, uncorrelated with the others.
   void forget(int state, double prior_sd) noexcept;
 
   GainDisturbanceConfig c_;
-  Eigen::Vector4d x_;  // k, d, c, r
-  Eigen::Matrix4d p_;
+  using Vector = Eigen::Matrix<double, 5, 1>;
+  using Matrix = Eigen::Matrix<double, 5, 5>;
+  Vector x_;  // k, d, c, r, e
+  Matrix p_;
   bool rate_held_ = false;
   double paused_s_ = 0;  // how long it has not learnt
-  double speed_filtered_ = 0, nominal_filtered_ = 0;
-  double last_nominal_ = 0;           // the speed's change over a period is the mean u over it
+  double speed_filtered_ = 0, nominal_filtered_ = 0, ed_filtered_ = 0;
+  double last_nominal_ = 0, last_ed_ = 0;  // the speed's change over a period is the mean u over it
   double disturbance_regressor_ = 0;  // 1 - exp(-lambda t): how much of d the filter has let through
   double rate_regressor_ = 0;         // the mean age of what the filter holds
 };
