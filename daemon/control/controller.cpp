@@ -366,9 +366,7 @@ void Controller::blend(const Inputs& in, double target_force, const Masses& m, d
     capability[c] = std::max(0.0, std::min(t.ed_capability_per_motor_car(speed), finite_or(ed.available_n, 0.0)));
     capability_total += capability[c];
   }
-  // ED's share is of the target ahead by its own lag (ed_ahead_mps2_), EP's by the cylinders'.
-  const double ed_target_force = std::max(0.0, target_force + ed_ahead_mps2_ * m.equivalent_total_kg);
-  double ed_total = std::min(ed_target_force, capability_total);
+  double ed_total = std::min(target_force, capability_total);
   // In the adaptive mode EP is sent the target's rising ramp ahead by the
   // cylinders' dead time (adaptive_ep_lead_s): what is sent arrives that
   // late, and without the lead the train trails its target through the
@@ -405,8 +403,8 @@ void Controller::blend(const Inputs& in, double target_force, const Masses& m, d
     const double ep_planned_ahead = std::max(0.0, target_force + ep_ahead_n - capability_later);  // what ED will not cover of the lead
     ep_total = std::min(target_force, ep_planned + ed_lagging) + ep_planned_ahead - ep_planned;
     const bool ep_releasing = ep_achieved > ep_total + 0.1 * target_force;
-    ed_total = std::min(capability_total, std::max(0.0, ed_target_force - (ep_releasing ? ep_achieved
-                                                                                       : std::min(ep_achieved, ep_planned))));
+    ed_total = std::min(capability_total,
+                        std::max(0.0, target_force - (ep_releasing ? ep_achieved : std::min(ep_achieved, ep_planned))));
   }
   // The traction units follow their request with a lag: in the adaptive
   // mode, once its correction is on, ED is sent the target's jerk-limited
@@ -650,16 +648,10 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   } else if (k.mode == Mode::adaptive) {
     s.degraded = lost;
     // The target the cylinders will meet: where the train will be when what is sent now arrives.
-    // ED acts after its own lag, not the cylinders': it is sent the target
-    // ahead by that, or the force EP is asked for early would come from ED
-    // at once (a dip where the target starts to fall in blended braking).
-    const auto ahead = [&](double lead_s) {
-      const double anticipated =
-          emergency ? 0.0 : commanded_decel(cmd, std::max(0.0, speed - target_decel_ * lead_s)) - commanded_decel(cmd, speed);
-      return sliding ? std::min(0.0, anticipated) : anticipated;  // no more force into a slide
-    };
-    adaptive_target_ = target_decel_ + ahead(cylinder_lead_s_);
-    ed_ahead_mps2_ = ahead(k.adaptive_ed_lag_s) - (adaptive_target_ - target_decel_);
+    const double anticipated = emergency ? 0.0
+                                         : commanded_decel(cmd, std::max(0.0, speed - target_decel_ * cylinder_lead_s_)) -
+                                               commanded_decel(cmd, speed);
+    adaptive_target_ = target_decel_ + (sliding ? std::min(0.0, anticipated) : anticipated);  // no more force into a slide
     double ed_expected = 0;
     for (std::size_t c = 0; c < t.car_count; ++c) {
       ed_expected_n_[c] += (out_.ed_request_n[c] - ed_expected_n_[c]) * ed_lag_gain_;

@@ -1,8 +1,5 @@
 #include <gtest/gtest.h>
 
-#include <cstdio>
-#include <deque>
-
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -31,7 +28,6 @@ struct PointMassLoop {
                            .emergency_traction = false, .valid = true};
   bool sliding = false;
   double slip_mps = 0;  // every axle this much slower than the train
-  double cylinder_tau_s = 0.3;
 
   double mass_equivalent() const {
     double m = 0;
@@ -62,7 +58,7 @@ struct PointMassLoop {
     const auto& e = config.train.brake;
     double force = 0;
     for (std::size_t b = 0; b < config.train.bogie_count(); ++b) {
-      pressure[b] += (out.target_pressure_pa[b] - pressure[b]) * (1 - std::exp(-dt / cylinder_tau_s));
+      pressure[b] += (out.target_pressure_pa[b] - pressure[b]) * (1 - std::exp(-dt / 0.3));
       const double f = config.train.cars[b / 2].motor ? true_friction_motor : true_friction_trailer;
       force += e.cylinders_per_bogie * std::max(0.0, pressure[b] * e.cylinder_area_m2 - e.spring_force_n) *
                e.brake_ratio * e.efficiency * f;
@@ -661,54 +657,4 @@ double worst_ed_lag_after_ato_step(bc::Mode mode) {
 TEST(Controller, AdaptiveModeSendsEdTheTargetsRampAheadByItsLag) {
   EXPECT_NEAR(worst_ed_lag_after_ato_step(bc::Mode::decel), 0.11, 0.01);
   EXPECT_LT(worst_ed_lag_after_ato_step(bc::Mode::adaptive), 0.03);
-}
-
-// A blended service stop into the speeds where the target falls (Table 1's
-// curve below 20 km/h), ED at its limit and EP the rest, on cylinders as the
-// gateway's model of them. The adaptive mode sends the target's fall ahead
-// by how long each actuator takes: EP by the cylinders' dead time and lag, ED
-// by its own lag only. Sent the cylinders' lead, ED (the fast one) gave up
-// 5 % of its force before the target fell, and the train 0.059 m/s^2
-// (with ED's own lead 0.025: the cylinders' lag rounds the fall's corner).
-TEST(Controller, AdaptiveBlendingSendsEdTheTargetsFallOnlyAheadByEdsLag) {
-  PointMassLoop loop;
-  loop.config.control.mode = bc::Mode::adaptive;
-  loop.speed = 40 / 3.6;
-  loop.cylinder_tau_s = loop.config.supervision.cylinder_tau_s;
-  std::deque<bc::Outputs> sent;
-  const auto dead_periods =
-      static_cast<std::size_t>(std::lround(loop.config.supervision.cylinder_dead_time_s / loop.config.control.period_s));
-  bc::Controller controller(loop.config);
-  const auto& t = loop.config.train;
-  const double lag_gain = 1 - std::exp(-loop.config.control.period_s / loop.config.control.adaptive_ed_lag_s);
-  std::array<double, bc::kMaxCars> ed_achieved{};
-  double plateau_ed = 0, plateau_decel = 0, fall_ed = 0, fall_decel = 0;
-  while (loop.speed > 15 / 3.6 && fall_ed == 0) {
-    auto in = loop.inputs();
-    for (std::size_t c = 0; c < t.car_count; ++c)
-      if (t.cars[c].motor) in.ed[c] = {ed_achieved[c], t.ed_capability_per_motor_car(loop.speed), false, true};
-    const auto& out = controller.step(in);
-    double ed = 0;
-    for (std::size_t c = 0; c < t.car_count; ++c) {
-      ed_achieved[c] += (out.ed_request_n[c] - ed_achieved[c]) * lag_gain;
-      ed += ed_achieved[c];
-    }
-    sent.push_back(out);
-    if (sent.size() > dead_periods) sent.pop_front();
-    loop.advance(sent.front());
-    loop.speed -= ed / loop.mass_equivalent() * loop.config.control.period_s;
-    const double decel = loop.decel + ed / loop.mass_equivalent();
-    if (loop.speed > 26 / 3.6) {  // the build-up is over, 0.8 s of the cylinders' lead before the fall
-      plateau_ed = ed;
-      plateau_decel = decel;
-    } else if (out.status.target_decel_mps2 < t.full_service_decel(40 / 3.6) - 1e-3) {
-      fall_ed = ed;
-      fall_decel = decel;
-    }
-  }
-  std::printf("as the target starts to fall: ED %.3f of its force before, the train %+.3f m/s^2\n", fall_ed / plateau_ed,
-              fall_decel - plateau_decel);
-  ASSERT_GT(fall_ed, 0);
-  EXPECT_GT(fall_ed, 0.99 * plateau_ed);
-  EXPECT_GT(fall_decel, plateau_decel - 0.03);
 }

@@ -160,7 +160,7 @@ TEST(GainDisturbanceEstimator, EdAndEpHaveGainsOfTheirOwnLearntAsEdsShareChanges
   const double one_gain_error = all_ep_error(false);
   std::printf("on EP alone the estimate is off by %+.3f m/s^2, with one gain for both %+.3f\n", error, one_gain_error);
   EXPECT_LT(one_gain_error, -0.15);  // about (1.3 - 0.92) x 0.6, the share it ends at
-  EXPECT_LT(std::abs(error), 0.5 * std::abs(one_gain_error));  // measured: -0.087 against -0.230
+  EXPECT_LT(std::abs(error), 0.5 * std::abs(one_gain_error));  // measured: -0.084 against -0.230
 }
 
 namespace {

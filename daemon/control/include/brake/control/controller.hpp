@@ -184,7 +184,6 @@ class Controller {
   double ed_planned_n_ = 0;  // what ED was asked for last period, without the adaptive mode's lead
   double target_ramp_mps3_ = 0;  // the jerk limit's slope while it limits the target, else 0
   bool started_ = false;         // the first period with every cylinder's reading is behind
-  double ed_ahead_mps2_ = 0;     // ED's target over EP's: ahead by ED's lag rather than the cylinders' (adaptive mode)
   double ep_ahead_mps2_ = 0;     // where that ramp will be a cylinder dead time from now (adaptive mode)
   Outputs out_;
 };

@@ -42,10 +42,11 @@ struct GainDisturbanceConfig {
   double initial_start_sd_mps2 = 0.1;  // c: one speed sample's noise through lambda, the deceleration before
   double rate_walk_mps3_per_sqrt_s = 0.02;
   double initial_rate_sd_mps3 = 0.01;
-  // ED's gain k + e: its own spread, and the part it shares with EP's (the
-  // mass: a load reading's error scales both). e walks as k does.
-  double initial_ed_gain_sd = 0.2;
-  double initial_shared_gain_sd = 0.15;
+  // ED's gain k + e: its spread (a traction unit's feedback, the mass), and
+  // its covariance with EP's as a standard deviation (the mass: a load
+  // reading's error scales both). e walks as k does.
+  double initial_ed_gain_sd = 0.1;
+  double initial_shared_gain_sd = 0.1;
 };
 
 // An estimate of k, ED's gain and d, and the nominal deceleration that gives
