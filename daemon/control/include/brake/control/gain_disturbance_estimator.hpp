@@ -23,8 +23,9 @@
 // unit's feedback gain ED alone, the mass both. So ED has a gain of its own,
 // k + e, a fifth state with u_ed (ED's part of u) as its regressor:
 //   y = k * u_f + e * u_ed_f + d * (1 - exp(-lambda t)) + ...
-// e is learnt whenever ED's share of the brake changes (its capability with
-// speed), so that the hand-over to EP does not find a gain that was ED's.
+// e is learnt where ED's share of the brake changes, mostly in the build-up
+// (ED is there before EP), so that the hand-over to EP does not find a gain
+// that was ED's.
 // Eigen's fixed-size matrices: no heap. Pure.
 #include <Eigen/Core>
 
