@@ -189,7 +189,7 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
   adaptive_sliding_ = sliding;
   const double past_every_s = k.adaptive_creep_lookback_s / static_cast<double>(adaptive_past_.size());
   if (!adaptive_running_) {
-    adaptive_.reset(speed, nominal_decel);
+    adaptive_.reset(speed, nominal_decel, ed_decel);
     adaptive_running_ = true;
     adaptive_time_s_ = 0;
     adaptive_past_.fill({adaptive_, 0});

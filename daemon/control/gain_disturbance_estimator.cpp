@@ -10,7 +10,7 @@ GainDisturbanceEstimator::GainDisturbanceEstimator(const GainDisturbanceConfig& 
   reset(0, 0);
 }
 
-void GainDisturbanceEstimator::reset(double speed_mps, double nominal_decel_mps2) noexcept {
+void GainDisturbanceEstimator::reset(double speed_mps, double nominal_decel_mps2, double ed_decel_mps2) noexcept {
   x_ << 1.0, 0.0, 0.0, 0.0, 0.0;
   const double var_k = c_.initial_gain_sd * c_.initial_gain_sd;
   const double var_ed = c_.initial_ed_gain_sd * c_.initial_ed_gain_sd;
@@ -21,7 +21,7 @@ void GainDisturbanceEstimator::reset(double speed_mps, double nominal_decel_mps2
            .asDiagonal();
   p_(0, 4) = p_(4, 0) = shared - var_k;
   rate_held_ = false;
-  restart_filters(speed_mps, nominal_decel_mps2, 0);
+  restart_filters(speed_mps, nominal_decel_mps2, ed_decel_mps2);
 }
 
 void GainDisturbanceEstimator::restart_filters(double speed_mps, double nominal_decel_mps2, double ed_decel_mps2) noexcept {
@@ -109,8 +109,9 @@ GainDisturbance GainDisturbanceEstimator::bounded(double gain_lo, double gain_hi
 }
 
 double GainDisturbanceEstimator::command_sd(double target_mps2, double ed_share) const noexcept {
-  const double gain = x_(0) + x_(4) * ed_share;
-  const double nominal = (target_mps2 - x_(1)) / gain;
+  const GainDisturbance now{x_(0), x_(1), ed_gain()};
+  const double gain = now.gain_at(ed_share);
+  const double nominal = now.nominal_for(target_mps2, ed_share);
   Eigen::Matrix<double, 1, 5> j;  // d nominal / d x
   j << -nominal / gain, -1 / gain, 0, 0, -ed_share * nominal / gain;
   return std::sqrt(std::max(0.0, (j * p_ * j.transpose())(0, 0)));
