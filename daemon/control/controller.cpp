@@ -355,15 +355,24 @@ void Controller::blend(const Inputs& in, double target_force, const Masses& m, d
   const bool emergency = out_.emergency;
 
   // ED first, on motor cars, up to what ED can give at this speed; EP fills
-  // whatever ED does not achieve (lag, fade-out, faults).
+  // whatever ED does not achieve (lag, fade-out, faults). In the adaptive
+  // mode a unit's report of what it can give is taken through the unit's
+  // response (adaptive_ed_lag_s): its noise would otherwise move every
+  // bogie's target from period to period, and the hold band turn that into
+  // valve actions. A unit that can give nothing starts afresh.
   std::array<double, kMaxCars> capability{};
   double capability_total = 0, achieved_total = 0;
   for (std::size_t c = 0; c < t.car_count; ++c) {
     const auto& ed = in.ed[c];
+    double& available = ed_available_n_[c];
+    const double reported = ed.valid ? std::max(0.0, finite_or(ed.available_n, 0.0)) : 0.0;
+    available = config_.control.mode == Mode::adaptive && reported > 0 && available > 0
+                    ? available + (reported - available) * ed_lag_gain_
+                    : reported;
     if (!t.cars[c].motor || !ed.valid) continue;
     achieved_total += std::max(0.0, finite_or(ed.achieved_n, 0.0));
     if (emergency || ed.fault || !speed_ok) continue;
-    capability[c] = std::max(0.0, std::min(t.ed_capability_per_motor_car(speed), finite_or(ed.available_n, 0.0)));
+    capability[c] = std::min(t.ed_capability_per_motor_car(speed), available);
     capability_total += capability[c];
   }
   double ed_total = std::min(target_force, capability_total);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <random>
 #include <vector>
 
 #include "brake/runtime/alloc_counter.hpp"
@@ -657,4 +658,65 @@ double worst_ed_lag_after_ato_step(bc::Mode mode) {
 TEST(Controller, AdaptiveModeSendsEdTheTargetsRampAheadByItsLag) {
   EXPECT_NEAR(worst_ed_lag_after_ato_step(bc::Mode::decel), 0.11, 0.01);
   EXPECT_LT(worst_ed_lag_after_ato_step(bc::Mode::adaptive), 0.03);
+}
+
+// A traction unit's report of what it can give carries noise (3 kN here, white
+// per period). Where the report limits ED, the adaptive mode takes it through
+// the unit's response (adaptive_ed_lag_s): taken as it comes, it moved every
+// bogie's target by 11 kPa rms from one period to the next, more than the
+// bogie units' hold band (10 kPa to open, 3 to close) lets pass without valve
+// actions. ED is still asked for all it can give on average.
+TEST(Controller, NoiseOfTheReportedEdCapabilityDoesNotReachTheCylinderTargets) {
+  struct Result {
+    double target_change_rms_kpa, ed_request_over_available;
+  };
+  auto run = [](double noise_n) {
+    PointMassLoop loop;
+    loop.config.control.mode = bc::Mode::adaptive;
+    bc::Controller controller(loop.config);
+    const auto& t = loop.config.train;
+    const double lag_gain = 1 - std::exp(-loop.config.control.period_s / loop.config.control.adaptive_ed_lag_s);
+    std::mt19937 random(7);
+    std::normal_distribution<double> noise(0.0, noise_n);
+    std::array<double, bc::kMaxCars> ed_achieved{};
+    std::array<double, bc::kMaxBogies> last{};
+    double squares = 0, requested = 0, available = 0;
+    int n = 0;
+    while (loop.time < 6) {
+      auto in = loop.inputs();
+      double can_give = 0;
+      for (std::size_t c = 0; c < t.car_count; ++c)
+        if (t.cars[c].motor) {
+          can_give += 0.5 * t.ed_capability_per_motor_car(loop.speed);
+          in.ed[c] = {ed_achieved[c], 0.5 * t.ed_capability_per_motor_car(loop.speed) + noise(random), false, true};
+        }
+      const auto& out = controller.step(in);
+      double ed = 0;
+      for (std::size_t c = 0; c < t.car_count; ++c) {
+        ed_achieved[c] += (out.ed_request_n[c] - ed_achieved[c]) * lag_gain;
+        ed += ed_achieved[c];
+      }
+      loop.advance(out);
+      loop.speed -= ed / loop.mass_equivalent() * loop.config.control.period_s;
+      for (std::size_t b = 0; b < t.bogie_count(); ++b) {
+        if (loop.time >= 3) {
+          const double change = out.target_pressure_pa[b] - last[b];
+          squares += change * change;
+          ++n;
+        }
+        last[b] = out.target_pressure_pa[b];
+      }
+      if (loop.time >= 3) {
+        for (double r : out.ed_request_n) requested += r;
+        available += can_give;
+      }
+    }
+    return Result{std::sqrt(squares / n) / 1e3, requested / available};
+  };
+  const Result quiet = run(0), noisy = run(3e3);
+  std::printf("target change per period, rms: %.2f kPa, without the noise %.2f kPa; ED asked for %.3f of what it can give\n",
+              noisy.target_change_rms_kpa, quiet.target_change_rms_kpa, noisy.ed_request_over_available);
+  EXPECT_LT(noisy.target_change_rms_kpa, quiet.target_change_rms_kpa + 1.0);
+  EXPECT_NEAR(quiet.ed_request_over_available, 1.0, 0.01);
+  EXPECT_NEAR(noisy.ed_request_over_available, 1.0, 0.01);
 }

@@ -178,6 +178,8 @@ class Controller {
   // What the traction units were asked for, through their response: the
   // adaptive mode's ED force, so that an error of their feedback is not one of its.
   std::array<double, kMaxCars> ed_expected_n_{};
+  // What each traction unit reports it can give; in the adaptive mode through its response.
+  std::array<double, kMaxCars> ed_available_n_{};
   double adaptive_target_ = 0;  // the target ahead by the cylinders' dead time and lag
   double target_decel_ = 0;
   std::array<double, kMaxBogies> fallback_pressure_pa_{};
