@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string_view>
 #include <utility>
 
 #include "brake/plant/lockstep.hpp"
@@ -159,6 +160,42 @@ TEST(Adaptive, OnRailOfAnyPoorAdhesionItStopsAsNominalDoesAndWearsTheValvesLess)
               worst, adaptive_valves, nominal_valves);
   EXPECT_LE(worst, 1.04);
   EXPECT_LT(adaptive_valves, nominal_valves);
+}
+
+// The fleet without its faults (plant/campaigns/fleet-healthy.toml): 1,000
+// trains, each with every deviation of service scattered, on -30..+30 per
+// mille. Issue 11's fleet goal holds on them: after the build-up within 0.10
+// to p99 (0.087), better than decel at p50, p95 and p99, and with a fifth of
+// nominal's valve actions. With the faults (fleet.toml) 21 of the 54 trains
+// whose faults act in the brake go beyond 0.10 in this mode, and every one
+// in decel: a bogie or a traction unit lost at once is answered only after
+// the cylinders' dead time and lag.
+TEST(Adaptive, OnTheFleetWithoutItsFaultsItHoldsATenthToP99AndWearsTheValvesLessThanNominal) {
+  const auto c = bpl::load_campaign(BRAKE_SOURCE_DIR "/plant/campaigns/fleet-healthy.toml",
+                                    BRAKE_SOURCE_DIR "/plant/scenarios", brake::config::GatewayConfig{});
+  const auto summaries = bpl::summarise(c, bpl::run_campaign(c, {}, 2));
+  auto of = [&](bc::Mode mode, std::string_view metric) {
+    const auto s = std::find_if(summaries.begin(), summaries.end(), [&](const auto& m) { return m.mode == mode; });
+    const auto k = std::find_if(bpl::kCampaignMetrics.begin(), bpl::kCampaignMetrics.end(),
+                                [&](const auto& m) { return m.name == metric; });
+    EXPECT_NE(s, summaries.end());
+    EXPECT_EQ(s->not_stopped, 0u);
+    return s->metrics[static_cast<std::size_t>(k - bpl::kCampaignMetrics.begin())];
+  };
+  const auto adaptive = of(bc::Mode::adaptive, "max_inst_decel_diff_after_buildup");
+  const auto decel = of(bc::Mode::decel, "max_inst_decel_diff_after_buildup");
+  const auto valves = of(bc::Mode::adaptive, "valve_actions");
+  const auto nominal_valves = of(bc::Mode::nominal, "valve_actions");
+  std::printf("after build-up p50/p95/p99: adaptive %.3f/%.3f/%.3f, decel %.3f/%.3f/%.3f; "
+              "valve actions p50: adaptive %.0f, nominal %.0f\n",
+              adaptive.p50, adaptive.p95, adaptive.p99, decel.p50, decel.p95, decel.p99, valves.p50,
+              nominal_valves.p50);
+  EXPECT_LE(adaptive.p99, 0.10);
+  EXPECT_LT(adaptive.p50, decel.p50);
+  EXPECT_LT(adaptive.p95, decel.p95);
+  EXPECT_LT(adaptive.p99, decel.p99);
+  EXPECT_LT(valves.p50, 0.5 * nominal_valves.p50);
+  EXPECT_LT(valves.p99, nominal_valves.p99);
 }
 
 // 60 m of wet rail: every axle slides, the WSP dumps, and the reference
