@@ -620,6 +620,21 @@ TEST(Controller, AdaptiveBlendingFillsEdsRampWithEpWithoutGivingEpEdsShare) {
 
 namespace {
 
+// One period of the loop with ED braking it too: each traction unit follows
+// its request with a first-order lag (adaptive_ed_lag_s). Returns ED's force.
+double advance_with_ed(PointMassLoop& loop, const bc::Outputs& out, std::array<double, bc::kMaxCars>& ed_achieved) {
+  const double dt = loop.config.control.period_s;
+  const double lag_gain = 1 - std::exp(-dt / loop.config.control.adaptive_ed_lag_s);
+  double ed = 0;
+  for (std::size_t c = 0; c < loop.config.train.car_count; ++c) {
+    ed_achieved[c] += (out.ed_request_n[c] - ed_achieved[c]) * lag_gain;
+    ed += ed_achieved[c];
+  }
+  loop.advance(out);
+  loop.speed -= ed / loop.mass_equivalent() * dt;
+  return ed;
+}
+
 // ED follows its request with a first-order lag (adaptive_ed_lag_s). Once the
 // adaptive mode's correction is on, ED is sent the target's jerk-limited ramp
 // ahead by that lag and meets the target in step. Decel's ED trails the 0.2 s
@@ -632,7 +647,6 @@ double worst_ed_lag_after_ato_step(bc::Mode mode) {
                   .valid = true};
   bc::Controller controller(loop.config);
   const auto& t = loop.config.train;
-  const double lag_gain = 1 - std::exp(-loop.config.control.period_s / loop.config.control.adaptive_ed_lag_s);
   std::array<double, bc::kMaxCars> ed_achieved{};
   double worst = 0;
   while (loop.time < 8) {
@@ -641,13 +655,7 @@ double worst_ed_lag_after_ato_step(bc::Mode mode) {
     for (std::size_t c = 0; c < t.car_count; ++c)
       if (t.cars[c].motor) in.ed[c] = {ed_achieved[c], t.ed_capability_per_motor_car(loop.speed), false, true};
     const auto& out = controller.step(in);
-    double ed = 0;
-    for (std::size_t c = 0; c < t.car_count; ++c) {
-      ed_achieved[c] += (out.ed_request_n[c] - ed_achieved[c]) * lag_gain;
-      ed += ed_achieved[c];
-    }
-    loop.advance(out);
-    loop.speed -= ed / loop.mass_equivalent() * loop.config.control.period_s;
+    const double ed = advance_with_ed(loop, out, ed_achieved);
     if (loop.time >= 6) worst = std::max(worst, std::abs(ed - out.status.target_force_n) / loop.mass_equivalent());
   }
   return worst;
@@ -675,7 +683,6 @@ TEST(Controller, NoiseOfTheReportedEdCapabilityDoesNotReachTheCylinderTargets) {
     loop.config.control.mode = bc::Mode::adaptive;
     bc::Controller controller(loop.config);
     const auto& t = loop.config.train;
-    const double lag_gain = 1 - std::exp(-loop.config.control.period_s / loop.config.control.adaptive_ed_lag_s);
     std::mt19937 random(7);
     std::normal_distribution<double> noise(0.0, noise_n);
     std::array<double, bc::kMaxCars> ed_achieved{};
@@ -684,20 +691,15 @@ TEST(Controller, NoiseOfTheReportedEdCapabilityDoesNotReachTheCylinderTargets) {
     int n = 0;
     while (loop.time < 6) {
       auto in = loop.inputs();
+      const double unit_can_give = 0.5 * t.ed_capability_per_motor_car(loop.speed);
       double can_give = 0;
       for (std::size_t c = 0; c < t.car_count; ++c)
         if (t.cars[c].motor) {
-          can_give += 0.5 * t.ed_capability_per_motor_car(loop.speed);
-          in.ed[c] = {ed_achieved[c], 0.5 * t.ed_capability_per_motor_car(loop.speed) + noise(random), false, true};
+          can_give += unit_can_give;
+          in.ed[c] = {ed_achieved[c], unit_can_give + noise(random), false, true};
         }
       const auto& out = controller.step(in);
-      double ed = 0;
-      for (std::size_t c = 0; c < t.car_count; ++c) {
-        ed_achieved[c] += (out.ed_request_n[c] - ed_achieved[c]) * lag_gain;
-        ed += ed_achieved[c];
-      }
-      loop.advance(out);
-      loop.speed -= ed / loop.mass_equivalent() * loop.config.control.period_s;
+      advance_with_ed(loop, out, ed_achieved);
       for (std::size_t b = 0; b < t.bogie_count(); ++b) {
         if (loop.time >= 3) {
           const double change = out.target_pressure_pa[b] - last[b];
