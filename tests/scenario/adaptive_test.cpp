@@ -174,11 +174,14 @@ TEST(Adaptive, OnTheFleetWithoutItsFaultsItHoldsATenthToP99AndWearsTheValvesLess
   const auto c = bpl::load_campaign(BRAKE_SOURCE_DIR "/plant/campaigns/fleet-healthy.toml",
                                     BRAKE_SOURCE_DIR "/plant/scenarios", brake::config::GatewayConfig{});
   const auto summaries = bpl::summarise(c, bpl::run_campaign(c, {}, 2));
-  auto of = [&](bc::Mode mode, std::string_view metric) {
+  auto of = [&](bc::Mode mode, std::string_view metric) -> bpl::Distribution {
     const auto s = std::find_if(summaries.begin(), summaries.end(), [&](const auto& m) { return m.mode == mode; });
     const auto k = std::find_if(bpl::kCampaignMetrics.begin(), bpl::kCampaignMetrics.end(),
                                 [&](const auto& m) { return m.name == metric; });
-    EXPECT_NE(s, summaries.end());
+    if (s == summaries.end() || k == bpl::kCampaignMetrics.end()) {
+      ADD_FAILURE() << "no " << metric << " in the campaign's summary of mode " << static_cast<int>(mode);
+      return {};
+    }
     EXPECT_EQ(s->not_stopped, 0u);
     return s->metrics[static_cast<std::size_t>(k - bpl::kCampaignMetrics.begin())];
   };
