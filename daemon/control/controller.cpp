@@ -176,6 +176,7 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
     adaptive_slide_cap_ = k.beta_limit_mps2;
     adaptive_slide_floor_ = -k.beta_limit_mps2;
     adaptive_held_ = {};
+    adaptive_since_less_s_ = std::numeric_limits<double>::infinity();
     adaptive_trim_ = 0;
     return 0;
   }
@@ -228,14 +229,30 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
   // anyway). The held estimate moves when the new one asks for less force by
   // the dead zone, or for less by the inner band for a while (a residual that
   // stays); for more force by the inner band at once: within the dead zone
-  // the train may brake a little too hard, never too little.
+  // the train may brake a little too hard, never too little. Once it has
+  // moved to less force, the next move that way within adaptive_inner_time_s
+  // needs only the inner band: moves that keep coming the same way are a
+  // trend (a rising gradient, a train growing stronger), not the noise the
+  // dead zone is for, and in steps of the dead zone the train over-brakes by
+  // up to it all along the trend. Only from decel's delay on: in the
+  // build-up the estimate still converges, and where the cylinders' model
+  // runs ahead of the cylinders that reads as a strong train (followed so, a
+  // stop from 20 km/h fell 0.067 m/s^2 short instead of 0.058). Nor once an
+  // axle has slid in this application: between slides the wheels recover,
+  // which is no trend (as for the estimate's rate).
   const double more = now.nominal_for(target, ed_share) - adaptive_held_.nominal_for(target, ed_share);
   adaptive_drift_s_ = -more > k.adaptive_inner_dead_zone_mps2 ? adaptive_drift_s_ + dt_ : 0.0;
-  const bool moves = more > k.adaptive_inner_dead_zone_mps2 || -more > k.adaptive_dead_zone_mps2 ||
-                     adaptive_drift_s_ >= k.adaptive_inner_time_s;
-  if (!adaptive_on_ || (!sliding && moves)) {
+  adaptive_since_less_s_ += dt_;
+  const bool trend =
+      adaptive_since_less_s_ < k.adaptive_inner_time_s && adaptive_time_s_ >= k.delay_s && !adaptive_slid_;
+  const double less_band = trend ? k.adaptive_inner_dead_zone_mps2 : k.adaptive_dead_zone_mps2;
+  const bool to_less = -more > less_band;
+  const bool to_more = more > k.adaptive_inner_dead_zone_mps2;
+  if (!adaptive_on_ || (!sliding && (to_more || to_less || adaptive_drift_s_ >= k.adaptive_inner_time_s))) {
     adaptive_held_ = now;
     adaptive_drift_s_ = 0;
+    if (to_less) adaptive_since_less_s_ = 0;
+    if (to_more) adaptive_since_less_s_ = std::numeric_limits<double>::infinity();
   }
   // What the train does short of the target that the estimate does not
   // explain: the cylinders delivering less than sent, the lags. Integrated

@@ -48,7 +48,7 @@ Worst worst_over_seeds(std::string_view name, bc::Mode mode) {
 
 // From 8 s every Table 2 and 3 row within 0.06, issue 11's goal, each better
 // than decel on its worst seed (decel: up to 0.148). The closest is
-// ramp-varying (0.056): d's rate, a state of the estimator, follows its
+// ramp-varying (0.054): d's rate, a state of the estimator, follows its
 // gradient's ramps; as a random walk alone d trailed them (0.066).
 TEST(Adaptive, FromEightSecondsEveryPaperRowIsWithinHalfThePapersEnvelopeAndBetterThanDecel) {
   for (const auto& row : bpl::kPaperRows) {
@@ -61,17 +61,16 @@ TEST(Adaptive, FromEightSecondsEveryPaperRowIsWithinHalfThePapersEnvelopeAndBett
                 d.max_from_8s, d.max_after_buildup, d.avg, d.avg_jerk_limited);
     EXPECT_LE(a.max_from_8s, 0.06) << row.scenario;
     EXPECT_LT(a.max_from_8s, d.max_from_8s) << row.scenario;
-    // After the build-up within 0.10 but on two rows. Pads of 0.5 against
+    // After the build-up within 0.10 but on one row. Pads of 0.5 against
     // 0.35 brake the build-up 1.4 times as hard as its model says, and the
     // estimate knows it only as the build-up ends: the train over-brakes by
-    // up to 0.106 before the correction reaches the cylinders. On
-    // ramp-varying the gradient changes faster than the estimate and the
-    // cylinders follow (0.101). Without EP's lead on the target's ramp
-    // friction-0.5 is within 0.10, and a transducer reading high leaves the
-    // train 0.096 short instead.
-    const double after_buildup_bound = row.scenario == "friction-0.5"   ? 0.12
-                                       : row.scenario == "ramp-varying" ? 0.11
-                                                                        : 0.10;
+    // up to 0.106 before the correction reaches the cylinders. Without EP's
+    // lead on the target's ramp friction-0.5 is within 0.10, and a
+    // transducer reading high leaves the train 0.096 short instead.
+    // ramp-varying is the closest of the others (0.096, 0.099 on seeds
+    // 9-24): the gradient changes faster than the estimate and the cylinders
+    // follow.
+    const double after_buildup_bound = row.scenario == "friction-0.5" ? 0.11 : 0.10;
     EXPECT_LE(a.max_after_buildup, after_buildup_bound) << row.scenario;
     // The average against the target as the paper steps it carries the
     // build-up's dead time and fill; against the jerk-limited target it is smaller still.
@@ -102,12 +101,14 @@ TEST(Adaptive, ValveActionsPerKindStayWithinThePapersRatesButOnTheLineRamp) {
 // what is left is what the estimate held then (the running resistance of
 // 140 km/h, some 0.05 m/s^2, and the build-up). Between slides the wheels
 // recover, and d's rate, held from the first slide on, does not learn that.
-// The stop is 1,411-1,425 m, nominal's 1,416-1,430 m but 1,365 m on seed 1
-// (under WSP cycling the stop is chaotic).
+// Under WSP cycling the stop is chaotic (1,411-1,425 m over seeds 1-8,
+// nominal's 1,416-1,430 m but 1,365 m on seed 1), and so are the valve
+// actions: their sum over 8 seeds is 0.97 to 1.09 of nominal's from one set
+// of 8 seeds to the next, so they are judged over 40 (0.997).
 TEST(Adaptive, OnAPoorRailTheCreepBeforeASlideTakesNoForceAwayAndTheValvesWearAsNominals) {
   unsigned adaptive_valves = 0, nominal_valves = 0;
   double most_taken_away = 0;
-  for (unsigned seed = 1; seed <= 8; ++seed) {
+  for (unsigned seed = 1; seed <= 40; ++seed) {
     const auto s = seeded("antiskid-low-adhesion", seed);
     const auto a = bpl::run_lockstep(s, bc::Mode::adaptive, brake::config::GatewayConfig{}, true);
     const auto n = bpl::run_lockstep(s, bc::Mode::nominal, brake::config::GatewayConfig{}).metrics;
@@ -119,7 +120,7 @@ TEST(Adaptive, OnAPoorRailTheCreepBeforeASlideTakesNoForceAwayAndTheValvesWearAs
     for (const auto& p : a.trace)
       if (p.time_s > 3 && p.speed_mps > 10) most_taken_away = std::max(most_taken_away, p.beta_hat_final);
   }
-  std::printf("valve actions over seeds 1-8: adaptive %u, nominal %u; most force taken away %.3f m/s^2\n",
+  std::printf("valve actions over seeds 1-40: adaptive %u, nominal %u; most force taken away %.3f m/s^2\n",
               adaptive_valves, nominal_valves, most_taken_away);
   EXPECT_LE(adaptive_valves, 1.05 * nominal_valves);
   EXPECT_LE(most_taken_away, 0.10);
@@ -128,8 +129,8 @@ TEST(Adaptive, OnAPoorRailTheCreepBeforeASlideTakesNoForceAwayAndTheValvesWearAs
 // Rail of every adhesion from 0.05 to 0.13 under weak, nominal and strong
 // pads, level and 20 per mille up and down (plant/campaigns/poor-rail.toml):
 // the adaptive mode stops no more than 4 % beyond nominal's stop or the
-// ideal one, whichever is longer (3.7 % at most), and wears the valves
-// less than nominal (0.62 of its actions). Holding
+// ideal one, whichever is longer (3.1 % at most), and wears the valves
+// less than nominal (0.63 of its actions). Holding
 // what the creep before a slide made it learn, it stopped up to 16 % beyond
 // and took twice nominal's valve actions.
 TEST(Adaptive, OnRailOfAnyPoorAdhesionItStopsAsNominalDoesAndWearsTheValvesLess) {
@@ -243,6 +244,25 @@ TEST(Adaptive, AfterAWetPatchOnToAnUphillTheTrainFollowsItsTargetAgain) {
     const double adaptive = worst_from_12s(bc::Mode::adaptive);
     EXPECT_LE(adaptive, 0.06) << seed;
     EXPECT_LT(adaptive, worst_from_12s(bc::Mode::decel)) << seed;
+  }
+}
+
+// A stop from 20 km/h is over within the build-up and the estimate's first
+// seconds: EP sent the target's ramp a dead time ahead keeps the train within
+// 0.06 of its target after the build-up (nominal's build-up: 0.16 short).
+// The estimate still converges then, and where the cylinders' model runs
+// ahead of the cylinders that reads as a strong train: taken as a trend and
+// followed within the inner band (a rule for after decel's delay), the
+// train fell 0.067 short.
+TEST(Adaptive, AShortStopIsWithinSixHundredthsOfItsTargetAfterTheBuildUp) {
+  auto s = bpl::parse_scenario("name = \"stop-from-20\"\n[train]\nload = \"AW3\"\ninitial_speed_kmh = 20\n"
+                               "[command]\nmode = \"service\"\nlevel = 100\n",
+                               "stop-from-20.toml");
+  for (unsigned seed = 1; seed <= 8; ++seed) {
+    s.seed = seed;
+    const auto m = bpl::run_lockstep(s, bc::Mode::adaptive, brake::config::GatewayConfig{}).metrics;
+    ASSERT_TRUE(m.stopped) << seed;
+    EXPECT_LE(std::abs(m.max_inst_decel_diff_after_buildup), 0.06) << seed;
   }
 }
 

@@ -722,3 +722,36 @@ TEST(Controller, NoiseOfTheReportedEdCapabilityDoesNotReachTheCylinderTargets) {
   EXPECT_NEAR(quiet.ed_request_over_available, 1.0, 0.01);
   EXPECT_NEAR(noisy.ed_request_over_available, 1.0, 0.01);
 }
+
+// Pads that warm through the stop (0.35 to 0.45 over 20 s) make a train that
+// grows stronger all along: each move of the held estimate to less force is
+// followed by another. Taken as a trend, the next move needs only the inner
+// band, and the train brakes too hard by that band and the loop's lag
+// (0.026 m/s^2); in steps of the dead zone it did by the dead zone and the
+// lag (0.035). Once an axle has slid, the moves between slides are the
+// wheels recovering, and the dead zone holds again (0.046).
+TEST(Controller, AdaptiveFollowsATrainGrowingStrongerWithinTheInnerBandButNotAfterASlide) {
+  for (const bool slid : {false, true}) {
+    PointMassLoop loop;
+    loop.speed = 140 / 3.6;
+    loop.config.control.mode = bc::Mode::adaptive;
+    bc::Controller controller(loop.config);
+    if (slid) {
+      brake_until(loop, controller, 4);
+      loop.sliding = true;
+      brake_until(loop, controller, 4.3);
+      loop.sliding = false;
+    }
+    brake_until(loop, controller, 8);
+    double most_over = 0;
+    while (loop.time < 30) {
+      loop.true_friction_motor = loop.true_friction_trailer = 0.35 + 0.1 * std::min(1.0, (loop.time - 8) / 20);
+      const auto& out = controller.step(loop.inputs());
+      loop.advance(out);
+      if (loop.time > 9) most_over = std::max(most_over, loop.decel - out.status.target_decel_mps2);
+    }
+    ASSERT_GT(loop.speed, 5.0) << "still braking at the target's plateau";
+    if (slid) EXPECT_GT(most_over, loop.config.control.adaptive_dead_zone_mps2);
+    else EXPECT_LT(most_over, loop.config.control.adaptive_dead_zone_mps2);
+  }
+}

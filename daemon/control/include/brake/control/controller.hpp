@@ -4,6 +4,7 @@
 // Pure: no I/O, no clock, no heap after construction, deterministic.
 #include <array>
 #include <cstdint>
+#include <limits>
 
 #include "brake/control/beta_estimator.hpp"
 #include "brake/control/gain_disturbance_estimator.hpp"
@@ -160,6 +161,7 @@ class Controller {
   double adaptive_time_s_ = 0, adaptive_final_ = 0, adaptive_applied_ = 0;
   GainDisturbance adaptive_held_;    // the estimate the correction is made from (dead zone)
   double adaptive_drift_s_ = 0;      // how long the estimate has been off it by the inner band
+  double adaptive_since_less_s_ = std::numeric_limits<double>::infinity();  // since it last moved to less force
   double adaptive_trim_ = 0;         // m/s^2: the integrated part of the correction
   bool adaptive_slid_ = false;       // an axle slid in this brake application
   double adaptive_slide_cap_ = 1e9;  // the correction when it first did, risen since
