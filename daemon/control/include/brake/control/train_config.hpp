@@ -95,7 +95,7 @@ struct ControlConfig {
   double adaptive_settled_sd_mps2 = 0.12;  // ... and once the command it gives is this certain
   double adaptive_dead_zone_mps2 = 0.03;  // the estimate applied moves when it is off by this at the target ...
   double adaptive_inner_dead_zone_mps2 = 0.01;  // ... or by this for adaptive_inner_time_s
-  double adaptive_inner_time_s = 2.0;
+  double adaptive_inner_time_s = 2.0;  // and, from delay_s on, after a move to less force: the next needs only that band
   double adaptive_rate_mps3 = 2.0;        // and reaches the cylinders at most this fast
   // After a slide the correction may add no force beyond its value then; the
   // bound rises at this rate once the axles hold (poor rail is patchy), at
