@@ -5,7 +5,7 @@ add_executable(unit_tests
   unit/crc8_test.cpp unit/e2e_test.cpp unit/codec_test.cpp unit/candump_test.cpp unit/dbc_test.cpp
   unit/busload_test.cpp
   unit/beta_estimator_test.cpp unit/curve_test.cpp unit/controller_test.cpp
-  unit/plant_test.cpp unit/true_train_test.cpp unit/campaign_test.cpp unit/can_bus_timing_test.cpp unit/supervision_test.cpp unit/holding_brake_test.cpp unit/gain_disturbance_estimator_test.cpp unit/reference_speed_test.cpp unit/gateway_test.cpp unit/gateway_config_test.cpp
+  unit/plant_test.cpp unit/true_train_test.cpp unit/campaign_test.cpp unit/can_bus_timing_test.cpp unit/supervision_test.cpp unit/holding_brake_test.cpp unit/gain_disturbance_estimator_test.cpp unit/reference_speed_test.cpp unit/speed_noise_test.cpp unit/gateway_test.cpp unit/gateway_config_test.cpp
   unit/dtc_test.cpp unit/fault_memory_test.cpp unit/fault_memory_file_test.cpp unit/fault_store_test.cpp unit/event_recorder_test.cpp unit/uds_server_test.cpp unit/redundancy_test.cpp)
 target_link_libraries(unit_tests PRIVATE brake_proto brake_control brake_plant brake_campaign brake_gateway brake_config brake_diagnostics brake_diagnostics_io brake_alloc_counter brake_warnings GTest::gtest_main)
 target_compile_definitions(unit_tests PRIVATE BRAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -24,6 +24,7 @@ Controller::Controller(const Config& config)
       bogie_supervision_(config.supervision, config.control.period_s),
       load_plausibility_(config.supervision, config.control.period_s),
       holding_(config.holding, config.control.period_s),
+      speed_noise_(config.control.period_s, kSpeedNoiseMemoryS),
       cylinder_lead_s_(config.supervision.cylinder_dead_time_s + config.supervision.cylinder_tau_s),
       ed_lag_gain_(1 - std::exp(-config.control.period_s / config.control.adaptive_ed_lag_s)),
       adaptive_(GainDisturbanceConfig{.lambda_per_s = config.control.adaptive_lambda_per_s}, config.control.period_s),
@@ -203,7 +204,8 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
     // its limit, it would read as a train braking too hard or too little.
     if (slide_starts) adaptive_.roll_back(adaptive_past_.front().estimator);
     if (sliding) adaptive_.hold_rate();
-    adaptive_.update(speed, nominal_decel, ed_decel, span_s, !sliding && reference_.tracking());
+    adaptive_.update(speed, nominal_decel, ed_decel, span_s, !sliding && reference_.tracking(),
+                     speed_noise_.sd_mps());
     adaptive_time_s_ += span_s;
   }
   // ED's and EP's gains differ: the command is made at ED's present share of the brake.
@@ -237,7 +239,7 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
   // up to it all along the trend. Only from decel's delay on: in the
   // build-up the estimate still converges, and where the cylinders' model
   // runs ahead of the cylinders that reads as a strong train (followed so, a
-  // stop from 20 km/h fell 0.067 m/s^2 short instead of 0.058). Nor once an
+  // stop from 20 km/h fell 0.065 m/s^2 short instead of 0.053). Nor once an
   // axle has slid in this application: between slides the wheels recover,
   // which is no trend (as for the estimate's rate).
   const double more = now.nominal_for(target, ed_share) - adaptive_held_.nominal_for(target, ed_share);
@@ -614,6 +616,9 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
     }
   }
   rolling_mean_speed_mps_ = rolling_axles > 0 ? rolling_sum_mps / static_cast<double>(rolling_axles) : speed;
+  // Its noise, measured while every axle rolls: one leaving the mean or
+  // coming back would move it by its slip.
+  speed_noise_.update(rolling_mean_speed_mps_, speed_ok && rolling_axles == n_axles && !sliding);
   // WSP flags blink between dump cycles: a slide counts until slide_hold_s after the last one.
   since_slide_s_ = sliding ? 0.0 : since_slide_s_ + dt_;
   sliding = since_slide_s_ < k.slide_hold_s;

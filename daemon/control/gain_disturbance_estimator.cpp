@@ -35,7 +35,7 @@ void GainDisturbanceEstimator::restart_filters(double speed_mps, double nominal_
 }
 
 void GainDisturbanceEstimator::update(double speed_mps, double nominal_decel_mps2, double ed_decel_mps2, double dt_s,
-                                      bool learn) noexcept {
+                                      bool learn, double speed_sd_mps) noexcept {
   if (!(dt_s > 0) || !std::isfinite(speed_mps) || !std::isfinite(nominal_decel_mps2) || !std::isfinite(ed_decel_mps2))
     return;
   if (learn && paused_s_ >= 1 / c_.lambda_per_s) {
@@ -75,7 +75,10 @@ void GainDisturbanceEstimator::update(double speed_mps, double nominal_decel_mps
   Eigen::Matrix<double, 1, 5> h;
   h << nominal_filtered_, disturbance_regressor_, 1 - disturbance_regressor_, -rate_regressor_, ed_filtered_;
   // Correct with this period's filtered deceleration.
-  const double noise_mps2 = c_.lambda_per_s * c_.speed_noise_mps;
+  const double noise_mps = std::isfinite(speed_sd_mps)
+                               ? std::hypot(c_.model_noise_mps, c_.speed_noise_share * speed_sd_mps)
+                               : c_.speed_noise_mps;
+  const double noise_mps2 = c_.lambda_per_s * noise_mps;
   const double s = (h * p_ * h.transpose())(0, 0) + noise_mps2 * noise_mps2;
   const Vector k = p_ * h.transpose() / s;
   x_ += k * (y - (h * x_)(0, 0));

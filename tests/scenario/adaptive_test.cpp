@@ -48,7 +48,7 @@ Worst worst_over_seeds(std::string_view name, bc::Mode mode) {
 
 // From 8 s every Table 2 and 3 row within 0.06, issue 11's goal, each better
 // than decel on its worst seed (decel: up to 0.148). The closest is
-// ramp-varying (0.054): d's rate, a state of the estimator, follows its
+// ramp-varying (0.052): d's rate, a state of the estimator, follows its
 // gradient's ramps; as a random walk alone d trailed them (0.066).
 TEST(Adaptive, FromEightSecondsEveryPaperRowIsWithinHalfThePapersEnvelopeAndBetterThanDecel) {
   for (const auto& row : bpl::kPaperRows) {
@@ -61,17 +61,15 @@ TEST(Adaptive, FromEightSecondsEveryPaperRowIsWithinHalfThePapersEnvelopeAndBett
                 d.max_from_8s, d.max_after_buildup, d.avg, d.avg_jerk_limited);
     EXPECT_LE(a.max_from_8s, 0.06) << row.scenario;
     EXPECT_LT(a.max_from_8s, d.max_from_8s) << row.scenario;
-    // After the build-up within 0.10 but on one row. Pads of 0.5 against
-    // 0.35 brake the build-up 1.4 times as hard as its model says, and the
-    // estimate knows it only as the build-up ends: the train over-brakes by
-    // up to 0.106 before the correction reaches the cylinders. Without EP's
-    // lead on the target's ramp friction-0.5 is within 0.10, and a
-    // transducer reading high leaves the train 0.096 short instead.
-    // ramp-varying is the closest of the others (0.096, 0.099 on seeds
-    // 9-24): the gradient changes faster than the estimate and the cylinders
-    // follow.
-    const double after_buildup_bound = row.scenario == "friction-0.5" ? 0.11 : 0.10;
-    EXPECT_LE(a.max_after_buildup, after_buildup_bound) << row.scenario;
+    // After the build-up within 0.10 too. The closest are ramp-varying
+    // (0.099, 0.098 on seeds 9-24: the gradient changes faster than the
+    // estimate and the cylinders follow) and friction-0.5 (0.095): pads of
+    // 0.5 against 0.35 brake the build-up 1.4 times as hard as its model
+    // says, and the train over-brakes until the correction reaches the
+    // cylinders. The sooner the estimate knows k the less: weighed as a
+    // fleet train's phonic wheels, not by the bench's quiet sensors, it
+    // over-braked by 0.106.
+    EXPECT_LE(a.max_after_buildup, 0.10) << row.scenario;
     // The average against the target as the paper steps it carries the
     // build-up's dead time and fill; against the jerk-limited target it is smaller still.
     EXPECT_LE(a.avg, 0.03) << row.scenario;

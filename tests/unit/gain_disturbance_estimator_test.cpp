@@ -24,8 +24,10 @@ struct Truth {
   double gain, disturbance;
 };
 
-// Estimates after `seconds` of braking a train with gain k and disturbance d, speed noise `noise_mps`.
-Truth estimate(double k, double d, double seconds, double noise_mps, std::uint64_t seed = 1) {
+// Estimates after `seconds` of braking a train with gain k and disturbance d,
+// speed noise `noise_mps`, told the reading's noise is `speed_sd_mps`.
+Truth estimate(double k, double d, double seconds, double noise_mps, std::uint64_t seed = 1,
+               double speed_sd_mps = std::nan("")) {
   bc::GainDisturbanceEstimator e(bc::GainDisturbanceConfig{}, kDt);
   brake::plant::GaussianNoise noise(seed);
   double v = 30, t = 0;
@@ -36,7 +38,7 @@ Truth estimate(double k, double d, double seconds, double noise_mps, std::uint64
     const double u0 = build_up(t), u1 = build_up(t + kDt);
     v -= (k * 0.5 * (u0 + u1) + d) * kDt;
     t += kDt;
-    e.update(v + noise_mps * noise(), u1, 0, kDt);
+    e.update(v + noise_mps * noise(), u1, 0, kDt, true, speed_sd_mps);
   }
   Eigen::internal::set_is_malloc_allowed(true);
   return {e.gain(), e.disturbance_mps2()};
@@ -61,6 +63,24 @@ TEST(GainDisturbanceEstimator, SpeedNoiseMovesTheEstimateLittle) {
     const auto r = estimate(0.75, 0.1, 6, 0.003, seed);
     EXPECT_NEAR(r.gain, 0.75, 0.03) << seed;
     EXPECT_NEAR(r.disturbance, 0.1, 0.03) << seed;
+  }
+}
+
+// Pads 1.4 times as strong as the model, under a bench's ideal sensors
+// (1 mm/s). Told the reading is that quiet, the estimate is weighed by the
+// model's part of its noise alone and knows k sooner in the build-up (0.4 s
+// into it by a tenth, 0.171 against 0.189 on seed 1): there the correction
+// still has time to reach the cylinders. Told it is a fleet train's phonic
+// wheels (18 mm/s a sample), it is weighed as when it is told nothing,
+// which the estimate was tuned on.
+TEST(GainDisturbanceEstimator, AQuietSpeedReadingIsTrustedMoreThanAFleetTrains) {
+  const double at_s = 0.7;  // 0.4 s into build_up()'s ramp
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    const double quiet = std::abs(estimate(1.4, 0, at_s, 0.001, seed, 0.001).gain - 1.4);
+    const double unknown = std::abs(estimate(1.4, 0, at_s, 0.001, seed).gain - 1.4);
+    const double fleet = std::abs(estimate(1.4, 0, at_s, 0.001, seed, 0.018).gain - 1.4);
+    EXPECT_LT(quiet, 0.95 * unknown) << seed;
+    EXPECT_NEAR(fleet, unknown, 0.02 * unknown) << seed;
   }
 }
 

@@ -10,6 +10,7 @@
 #include "brake/control/gain_disturbance_estimator.hpp"
 #include "brake/control/holding_brake.hpp"
 #include "brake/control/reference_speed.hpp"
+#include "brake/control/speed_noise.hpp"
 #include "brake/control/supervision.hpp"
 #include "brake/control/train_config.hpp"
 #include "brake/control/wheel_calibration.hpp"
@@ -143,6 +144,11 @@ class Controller {
   double holding_beta_ = 0;  // beta_hat last seen while moving: the gradient the holding brake holds against
   std::array<double, kMaxBogies> hold_floor_pa_{};  // no target below this while held
   std::array<double, kMaxBogies> pmax_force_n_{};  // what each bogie gives at p_max, by the preset
+  // The noise of the rolling axles' mean speed, for the adaptive mode's
+  // estimator: over a second, long enough to measure it by the time the
+  // cylinders' force arrives, short enough to follow a slide's aftermath.
+  static constexpr double kSpeedNoiseMemoryS = 1.0;
+  SpeedNoise speed_noise_;
   double cylinder_lead_s_;   // how long what is sent takes to act: the cylinders' dead time and lag
   double ed_lag_gain_;       // a traction unit's response per period (adaptive_ed_lag_s)
   double since_initiation_s_ = 0;

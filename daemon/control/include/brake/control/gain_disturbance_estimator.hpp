@@ -27,6 +27,8 @@
 // (ED is there before EP), so that the hand-over to EP does not find a gain
 // that was ED's.
 // Eigen's fixed-size matrices: no heap. Pure.
+#include <limits>
+
 #include <Eigen/Core>
 
 namespace brake::control {
@@ -35,8 +37,18 @@ struct GainDisturbanceConfig {
   double lambda_per_s = 3.5;         // the filter on both sides
   double gain_walk_per_sqrt_s = 0.01;
   double disturbance_walk_mps2_per_sqrt_s = 0.05;
-  // The speed's noise, correlated, as an honest bound: y = lambda (v_f - v)
+  // The speed's noise as the estimate weighs it: y = lambda (v_f - v)
   // carries it times lambda, so that a faster filter is not trusted more.
+  // Two parts added in variance: what the model leaves unexplained
+  // (model_noise_mps), and a share of the noise the speed reading is
+  // measured to have per sample (speed_noise.hpp), so that the estimate
+  // trusts each train's sensors as far as they deserve. With the share a
+  // fleet train's 90-tooth phonic wheels (0.018 m/s a sample) come to the
+  // 0.01 m/s the estimate was tuned with, and a bench's ideal sensors
+  // (0.001 m/s) to the model's part alone. Until the reading's noise is
+  // measured, speed_noise_mps stands for both: a fleet train's.
+  double model_noise_mps = 0.007;
+  double speed_noise_share = 0.4;
   double speed_noise_mps = 0.01;
   double initial_gain_sd = 0.3;
   double initial_disturbance_sd_mps2 = 0.3;
@@ -71,8 +83,9 @@ class GainDisturbanceEstimator {
   // Without `learn` (an axle slides: the rail, not the cylinders, sets the force)
   // the estimate holds; after a pause as long as the filters' memory they
   // start afresh once it learns again.
+  // speed_sd_mps: the speed reading's measured noise per sample; nan while unknown.
   void update(double speed_mps, double nominal_decel_mps2, double ed_decel_mps2, double dt_s,
-              bool learn = true) noexcept;
+              bool learn = true, double speed_sd_mps = std::numeric_limits<double>::quiet_NaN()) noexcept;
 
   // From now on d moves by its random walk alone (after a slide: the rail sets the deceleration, and
   // what d does between slides is the wheels recovering, not a gradient's rate).
