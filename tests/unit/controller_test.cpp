@@ -727,9 +727,9 @@ TEST(Controller, NoiseOfTheReportedEdCapabilityDoesNotReachTheCylinderTargets) {
 // grows stronger all along: each move of the held estimate to less force is
 // followed by another. Taken as a trend, the next move needs only the inner
 // band, and the train brakes too hard by that band and the loop's lag
-// (0.026 m/s^2); in steps of the dead zone it did by the dead zone and the
+// (0.027 m/s^2); in steps of the dead zone it does by the dead zone and the
 // lag (0.035). Once an axle has slid, the moves between slides are the
-// wheels recovering, and the dead zone holds again (0.046).
+// wheels recovering, and the dead zone holds again (0.040).
 TEST(Controller, AdaptiveFollowsATrainGrowingStrongerWithinTheInnerBandButNotAfterASlide) {
   for (const bool slid : {false, true}) {
     PointMassLoop loop;
