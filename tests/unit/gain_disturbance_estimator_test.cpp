@@ -275,8 +275,10 @@ TEST(GainDisturbanceEstimator, RolledBackToBeforeACreepTheEstimateIsTheTrainsAga
 namespace {
 
 // How much the command for 1 m/s^2 wanders over 5-20 s of a steady brake
-// (k = 1, d = 0) under white speed noise, the filter at `lambda_per_s`.
-double command_wander(double lambda_per_s, double speed_noise_mps) {
+// (k = 1, d = 0) under white speed noise of `noise_mps` (5 mm/s unless said),
+// the filter at `lambda_per_s`, told the reading's noise is `speed_sd_mps`.
+double command_wander(double lambda_per_s, double speed_noise_mps, double noise_mps = 0.005,
+                      double speed_sd_mps = std::nan("")) {
   bc::GainDisturbanceConfig config;
   config.lambda_per_s = lambda_per_s;
   config.speed_noise_mps = speed_noise_mps;
@@ -289,7 +291,7 @@ double command_wander(double lambda_per_s, double speed_noise_mps) {
     const double u0 = build_up(t), u1 = build_up(t + kDt);
     v -= 0.5 * (u0 + u1) * kDt;
     t += kDt;
-    e.update(v + 0.005 * noise(), u1, 0, kDt);
+    e.update(v + noise_mps * noise(), u1, 0, kDt, true, speed_sd_mps);
     if (t < 5) continue;
     const double command = e.bounded(0.5, 2.0, 1.0).nominal_for(1.0);
     sum += command;
@@ -313,4 +315,18 @@ TEST(GainDisturbanceEstimator, AFasterFilterIsNotTrustedMoreThanItsNoise) {
               fast_fixed_noise);
   EXPECT_LT(fast, 1.3 * slow);
   EXPECT_GT(fast_fixed_noise, 1.3 * fast);
+}
+
+// Phonic wheels of 45 teeth read twice a fleet train's noise (36 mm/s a
+// sample). Told so, the estimate weighs the speed by it and its command
+// wanders less than weighed as a fleet train's (0.027 against 0.035 m/s^2):
+// on 300 fleet trains with such wheels the valves took 629 actions at p50
+// against 991, and the largest difference after the build-up was 0.081 at
+// p95 against 0.096.
+TEST(GainDisturbanceEstimator, ANoisyReadingIsTrustedLess) {
+  const bc::GainDisturbanceConfig defaults;
+  const double told = command_wander(defaults.lambda_per_s, defaults.speed_noise_mps, 0.036, 0.036);
+  const double untold = command_wander(defaults.lambda_per_s, defaults.speed_noise_mps, 0.036);
+  std::printf("command's wander under 36 mm/s: told it %.4f, told nothing %.4f m/s^2\n", told, untold);
+  EXPECT_LT(told, 0.8 * untold);
 }

@@ -11,7 +11,7 @@ namespace bc = brake::control;
 
 namespace {
 
-constexpr double kDt = 0.02;
+constexpr double kDt = 0.01;  // the gateway's period
 
 // A service brake from 30 m/s: the deceleration rises at 1 m/s^3 to 1 m/s^2.
 double speed_at(double t) {
@@ -37,11 +37,12 @@ TEST(SpeedNoise, AReadingsNoiseIsMeasuredByTheTimeTheCylindersForceArrives) {
       EXPECT_NEAR(measured(noise_mps, 0, 0.6, seed), noise_mps, 0.2 * noise_mps) << noise_mps << " " << seed;
 }
 
-// The second difference sees a train's jerk times the period squared: the
-// build-up itself reads as a tenth of a millimetre per second at most.
+// The second difference sees a train's jerk times the period squared,
+// 0.1 mm/s: through the build-up it reads as 0.04 mm/s of noise, a
+// twenty-fifth of the bench's quietest sensors.
 TEST(SpeedNoise, TheTrainsOwnDecelerationIsNotNoise) {
-  EXPECT_LT(measured(0, 0, 3), 1e-4);
-  EXPECT_LT(measured(0, 0.5, 1.5), 2e-4);
+  EXPECT_LT(measured(0, 0.5, 1.0), 5e-5);
+  EXPECT_LT(measured(0, 0, 3), 5e-5);
 }
 
 // Without a usable reading (no rolling axle, one leaving the mean) the

@@ -2,7 +2,7 @@
 // How noisy the train's speed reading is, from the reading itself: its
 // second difference, v[n+1] - 2 v[n] + v[n-1], carries 6 times the variance
 // of a sample's noise and next to nothing of the train (a jerk of 1 m/s^3
-// moves it by 0.4 mm/s at 20 ms). A paper bench's ideal sensors and a fleet
+// moves it by 0.1 mm/s at 10 ms). A paper bench's ideal sensors and a fleet
 // train's 90-tooth phonic wheels differ in it twentyfold, and the adaptive
 // mode's estimator should trust each as far as it deserves.
 
