@@ -146,7 +146,9 @@ class Controller {
   std::array<double, kMaxBogies> pmax_force_n_{};  // what each bogie gives at p_max, by the preset
   // The noise of the rolling axles' mean speed, for the adaptive mode's
   // estimator: over a second, long enough to measure it by the time the
-  // cylinders' force arrives, short enough to follow a slide's aftermath.
+  // cylinders' force arrives, short enough to follow it as it changes with
+  // speed (45-tooth wheels: 0.033 m/s a sample at 140 km/h, 0.039 30 s
+  // into the stop).
   static constexpr double kSpeedNoiseMemoryS = 1.0;
   SpeedNoise speed_noise_;
   double cylinder_lead_s_;   // how long what is sent takes to act: the cylinders' dead time and lag
