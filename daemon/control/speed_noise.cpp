@@ -15,7 +15,8 @@ void SpeedNoise::update(double speed_mps, bool usable) noexcept {
   }
   if (have_ == 2) {
     const double d2 = speed_mps - 2 * last_ + before_;
-    if (samples_ < samples_full_) ++samples_;
+    // A running mean at first, then an exponential one (as WheelCalibration's ratios).
+    samples_ = std::min(samples_ + 1, samples_full_);
     var_sum_ += (d2 * d2 / 6 - var_sum_) / samples_;
   } else {
     ++have_;

@@ -1,7 +1,6 @@
 // The speed reading's noise, measured from the reading of a braking train.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 
 #include "brake/control/speed_noise.hpp"
