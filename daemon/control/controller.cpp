@@ -367,8 +367,8 @@ void Controller::hold(const Inputs& in, bool braking, double speed, bool speed_o
   out_.status.rollback = holding_.rollback();
 }
 
-void Controller::blend(const Inputs& in, double target_force, const Masses& m, double defended_factor, double speed,
-                       bool speed_ok) noexcept {
+void Controller::blend(const Inputs& in, bool braking, double target_force, const Masses& m, double defended_factor,
+                       double speed, bool speed_ok) noexcept {
   const auto& t = config_.train;
   auto& faults = out_.status.faults;
   const bool emergency = out_.emergency;
@@ -506,12 +506,15 @@ void Controller::blend(const Inputs& in, double target_force, const Masses& m, d
   }
   if (remaining > 1e-6) faults.output_limited = true;
 
-  // While ED brakes, the cylinders wait at the return spring's pressure, where
-  // they give no force yet: the little EP that ED's noise leaves over then
-  // moves the target a few kPa inside the bogie unit's hold band instead of
-  // between 0 and the spring pressure at every period (valve wear: an ATO
-  // stop took 1,170 valve actions, a service stop 200).
-  const bool prefill = target_force > 0 && !emergency && capability_total > 0;
+  // While a brake is asked, the cylinders wait at least at the return
+  // spring's pressure, where they give no force yet: the little EP that is
+  // left over then moves the target a few kPa inside the bogie unit's hold
+  // band instead of between 0 and the spring pressure at every period. It is
+  // left over where ED brakes (ED's noise: an ATO stop took 1,170 valve
+  // actions, a service stop 200), and where a gradient or the train's
+  // resistance gives what is asked and a correction takes the force to 0
+  // (pneumatic, uphill at a low level: 786 valve actions, 21 so).
+  const bool prefill = braking && target_decel_ > 0 && !emergency;
   const double spring_pa = spring_pressure_pa(t.brake);
   for (std::size_t b = 0; b < kMaxBogies; ++b) {
     double pressure = 0;
@@ -720,7 +723,7 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
                        speed >= config_.supervision.min_speed_mps && !sliding;
   supervise(in, braking, watched, load_ratio);
   hold(in, braking, speed, speed_ok, m);
-  blend(in, force, m, load_ratio, speed, speed_ok);
+  blend(in, braking, force, m, load_ratio, speed, speed_ok);
 
   s.mode = mode;
   s.brake_active = braking;

@@ -126,3 +126,23 @@ TEST(Ato, AStationStopWearsTheValvesNoMoreThanAServiceStopInEveryMode) {
       EXPECT_LT(m.valve_actions, 300u) << name << " mode " << static_cast<int>(mode);
     }
 }
+
+// Pneumatic, uphill at a low level: the gradient and the train's resistance
+// give nearly what is asked, and each mode's correction takes the force to 0.
+// With empty cylinders the targets toggled between 0 and the return spring's
+// pressure: 635 valve actions in decel, 1,339 in pi, 786 in adaptive (nominal,
+// which over-brakes by the gradient, 30). Waiting at the spring's pressure
+// whenever a brake is asked, every mode wears the valves as nominal does, and
+// none brakes less than asked for it (the spring's pressure gives no force).
+TEST(Valves, WhereTheGradientGivesWhatIsAskedTheCylindersWaitAtTheSpringsPressureInEveryMode) {
+  const auto s = bpl::parse_scenario("name = \"uphill-low-level\"\n[train]\nload = \"AW2\"\ninitial_speed_kmh = 60\n"
+                                     "ed_enabled = false\n[command]\nmode = \"service\"\nlevel = 16\n"
+                                     "[track]\ngradient_per_mille = 18\n",
+                                     "uphill-low-level.toml");
+  for (auto mode : {bc::Mode::nominal, bc::Mode::decel, bc::Mode::pi, bc::Mode::adaptive}) {
+    const auto m = bpl::run_lockstep(s, mode, brake::config::GatewayConfig{}).metrics;
+    ASSERT_TRUE(m.stopped) << static_cast<int>(mode);
+    EXPECT_LT(m.valve_actions, 100u) << static_cast<int>(mode);
+    EXPECT_GE(m.avg_decel_diff, 0.0) << static_cast<int>(mode);
+  }
+}

@@ -148,6 +148,42 @@ TEST(Controller, NoBrakeCommandMeansNoBetaAndNoPressure) {
   }
 }
 
+// Uphill, a pneumatic train decelerates by 0.35 m/s^2 of gradient alone and
+// is asked for 0.2: each mode's correction takes the force to 0. The cylinders
+// then wait at the return spring's pressure, where they give no force, rather
+// than toggle between it and 0 (valve wear); a release empties them.
+TEST(Controller, ABrakeAskedWithNoForceNeededHoldsTheCylindersAtTheSpringsPressure) {
+  for (auto mode : {bc::Mode::decel, bc::Mode::pi, bc::Mode::adaptive}) {
+    PointMassLoop loop;
+    loop.config.control.mode = mode;
+    loop.command = {.demand = bc::Demand::ato, .service_level = 0, .ato_target_mps2 = 0.2,
+                    .emergency_traction = false, .valid = true};
+    const auto& e = loop.config.train.brake;
+    const double spring_pa = e.spring_force_n / e.cylinder_area_m2;
+    bc::Controller controller(loop.config);
+    bc::Outputs out;
+    int at_spring = 0, periods = 0;
+    while (loop.time < 20) {
+      out = controller.step(loop.inputs());
+      loop.advance(out);
+      loop.speed -= 0.35 * loop.config.control.period_s;
+      if (loop.time < 10) continue;
+      ++periods;
+      if (out.status.target_force_n > 0) continue;
+      ++at_spring;
+      for (std::size_t b = 0; b < loop.config.train.bogie_count(); ++b)
+        EXPECT_DOUBLE_EQ(out.target_pressure_pa[b], spring_pa) << static_cast<int>(mode);
+    }
+    EXPECT_GT(at_spring, periods / 2) << static_cast<int>(mode);
+    loop.command.demand = bc::Demand::release;
+    while (loop.time < 22) {
+      out = controller.step(loop.inputs());
+      loop.advance(out);
+    }
+    for (double p : out.target_pressure_pa) EXPECT_EQ(p, 0.0) << static_cast<int>(mode);
+  }
+}
+
 TEST(Controller, EmergencyIgnoresBetaAndAppliesTheNominalEmergencyForceAtOnce) {
   PointMassLoop loop;
   loop.true_friction_motor = loop.true_friction_trailer = 0.5;

@@ -128,8 +128,8 @@ class Controller {
   double pi_correction(bool braking, bool sliding, double target, double measured) noexcept;
   double adaptive_correction(bool braking, bool usable, bool sliding, double speed, double nominal_decel,
                              double ed_decel, double span_s) noexcept;
-  void blend(const Inputs& in, double target_force, const Masses& m, double defended_factor, double speed,
-             bool speed_ok) noexcept;
+  void blend(const Inputs& in, bool braking, double target_force, const Masses& m, double defended_factor,
+             double speed, bool speed_ok) noexcept;
   double bogie_friction(std::size_t bogie) const noexcept;
 
   Config config_;
