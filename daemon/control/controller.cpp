@@ -374,20 +374,20 @@ void Controller::blend(const Inputs& in, bool braking, double target_force, cons
   const bool emergency = out_.emergency;
 
   // ED first, on motor cars, up to what ED can give at this speed; EP fills
-  // whatever ED does not achieve (lag, fade-out, faults). In the adaptive
-  // mode a unit's report of what it can give is taken through the unit's
-  // response (adaptive_ed_lag_s): its noise would otherwise move every
-  // bogie's target from period to period, and the hold band turn that into
-  // valve actions. A unit that can give nothing starts afresh.
+  // whatever ED does not achieve (lag, fade-out, faults). A unit's report of
+  // what it can give is taken through the unit's response (adaptive_ed_lag_s),
+  // in every mode: the unit follows no faster, and the report's noise would
+  // otherwise move ED's request, EP's fill of what ED then achieves, and so
+  // every bogie's target from period to period, which the hold band turns
+  // into valve actions (a fleet train's service stop: some 1,800 in nominal
+  // and decel, 360 so). A unit that can give nothing starts afresh.
   std::array<double, kMaxCars> capability{};
   double capability_total = 0, achieved_total = 0;
   for (std::size_t c = 0; c < t.car_count; ++c) {
     const auto& ed = in.ed[c];
     double& available = ed_available_n_[c];
     const double reported = ed.valid ? std::max(0.0, finite_or(ed.available_n, 0.0)) : 0.0;
-    available = config_.control.mode == Mode::adaptive && reported > 0 && available > 0
-                    ? available + (reported - available) * ed_lag_gain_
-                    : reported;
+    available = reported > 0 && available > 0 ? available + (reported - available) * ed_lag_gain_ : reported;
     if (!t.cars[c].motor || !ed.valid) continue;
     achieved_total += std::max(0.0, finite_or(ed.achieved_n, 0.0));
     if (emergency || ed.fault || !speed_ok) continue;

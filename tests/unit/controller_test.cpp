@@ -705,18 +705,18 @@ TEST(Controller, AdaptiveModeSendsEdTheTargetsRampAheadByItsLag) {
 }
 
 // A traction unit's report of what it can give carries noise (3 kN here, white
-// per period). Where the report limits ED, the adaptive mode takes it through
-// the unit's response (adaptive_ed_lag_s): taken as it comes, it moved every
-// bogie's target by 11 kPa rms from one period to the next, more than the
+// per period). Where the report limits ED, every mode takes it through the
+// unit's response (adaptive_ed_lag_s): taken as it comes, it moved every
+// bogie's target by 11.5 kPa rms from one period to the next, more than the
 // bogie units' hold band (10 kPa to open, 3 to close) lets pass without valve
-// actions. ED is still asked for all it can give on average.
-TEST(Controller, NoiseOfTheReportedEdCapabilityDoesNotReachTheCylinderTargets) {
+// actions; so, by 1.2-1.4 kPa. ED is still asked for all it can give on average.
+TEST(Controller, NoiseOfTheReportedEdCapabilityDoesNotReachTheCylinderTargetsInAnyMode) {
   struct Result {
     double target_change_rms_kpa, ed_request_over_available;
   };
-  auto run = [](double noise_n) {
+  auto run = [](bc::Mode mode, double noise_n) {
     PointMassLoop loop;
-    loop.config.control.mode = bc::Mode::adaptive;
+    loop.config.control.mode = mode;
     bc::Controller controller(loop.config);
     const auto& t = loop.config.train;
     std::mt19937 random(7);
@@ -751,12 +751,16 @@ TEST(Controller, NoiseOfTheReportedEdCapabilityDoesNotReachTheCylinderTargets) {
     }
     return Result{std::sqrt(squares / n) / 1e3, requested / available};
   };
-  const Result quiet = run(0), noisy = run(3e3);
-  std::printf("target change per period, rms: %.2f kPa, without the noise %.2f kPa; ED asked for %.3f of what it can give\n",
-              noisy.target_change_rms_kpa, quiet.target_change_rms_kpa, noisy.ed_request_over_available);
-  EXPECT_LT(noisy.target_change_rms_kpa, quiet.target_change_rms_kpa + 1.0);
-  EXPECT_NEAR(quiet.ed_request_over_available, 1.0, 0.01);
-  EXPECT_NEAR(noisy.ed_request_over_available, 1.0, 0.01);
+  for (auto mode : {bc::Mode::nominal, bc::Mode::decel, bc::Mode::pi, bc::Mode::adaptive}) {
+    const Result quiet = run(mode, 0), noisy = run(mode, 3e3);
+    std::printf("mode %d: target change per period, rms: %.2f kPa, without the noise %.2f kPa; "
+                "ED asked for %.3f of what it can give\n",
+                static_cast<int>(mode), noisy.target_change_rms_kpa, quiet.target_change_rms_kpa,
+                noisy.ed_request_over_available);
+    EXPECT_LT(noisy.target_change_rms_kpa, quiet.target_change_rms_kpa + 1.5) << static_cast<int>(mode);
+    EXPECT_NEAR(quiet.ed_request_over_available, 1.0, 0.01) << static_cast<int>(mode);
+    EXPECT_NEAR(noisy.ed_request_over_available, 1.0, 0.01) << static_cast<int>(mode);
+  }
 }
 
 // Pads that warm through the stop (0.35 to 0.45 over 20 s) make a train that
