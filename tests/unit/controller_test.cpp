@@ -158,8 +158,7 @@ TEST(Controller, ABrakeAskedWithNoForceNeededHoldsTheCylindersAtTheSpringsPressu
     loop.config.control.mode = mode;
     loop.command = {.demand = bc::Demand::ato, .service_level = 0, .ato_target_mps2 = 0.2,
                     .emergency_traction = false, .valid = true};
-    const auto& e = loop.config.train.brake;
-    const double spring_pa = e.spring_force_n / e.cylinder_area_m2;
+    const double spring_pa = bc::spring_pressure_pa(loop.config.train.brake);
     bc::Controller controller(loop.config);
     bc::Outputs out;
     int at_spring = 0, periods = 0;
@@ -609,7 +608,7 @@ TEST(Controller, AdaptiveBlendingFillsEdsRampWithEpWithoutGivingEpEdsShare) {
                   .valid = true};
   bc::Controller controller(loop.config);
   const auto& t = loop.config.train;
-  const double spring_pa = t.brake.spring_force_n / t.brake.cylinder_area_m2;
+  const double spring_pa = bc::spring_pressure_pa(t.brake);
   auto ep_force = [&] {
     double f = 0;
     for (std::size_t b = 0; b < t.bogie_count(); ++b)
