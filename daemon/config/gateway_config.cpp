@@ -34,6 +34,7 @@ constexpr NumberKey<control::ControlConfig> kControlNumbers[] = {
     {"control.beta_limit_mps2", &control::ControlConfig::beta_limit_mps2},
     {"control.beta_rate_mps3", &control::ControlConfig::beta_rate_mps3},
     {"control.slide_hold_s", &control::ControlConfig::slide_hold_s},
+    {"control.slide_confirm_s", &control::ControlConfig::slide_confirm_s},
     {"control.slide_slip_mps", &control::ControlConfig::slide_slip_mps},
     {"control.slide_slip_ratio", &control::ControlConfig::slide_slip_ratio},
     {"control.ride_through_s", &control::ControlConfig::ride_through_s},

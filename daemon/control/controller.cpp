@@ -83,11 +83,12 @@ double Controller::commanded_decel(const CommandInput& cmd, double speed) const 
   return 0;
 }
 
-double Controller::nominal_force(const Inputs& in, bool& pressures_ok, bool& ed_ok) const noexcept {
+double Controller::nominal_force(const Inputs& in, bool& pressures_ok, bool& ed_ok, double& ed_n) const noexcept {
   const auto& t = config_.train;
   double force = 0;
   pressures_ok = true;
   ed_ok = true;
+  ed_n = 0;
   for (std::size_t b = 0; b < t.bogie_count(); ++b) {
     const auto& bogie = in.bogies[b];
     if (!bogie.pressure_valid || !std::isfinite(bogie.cylinder_pressure_pa)) {
@@ -102,9 +103,9 @@ double Controller::nominal_force(const Inputs& in, bool& pressures_ok, bool& ed_
       ed_ok = false;
       continue;
     }
-    force += std::max(0.0, in.ed[c].achieved_n);
+    ed_n += std::max(0.0, in.ed[c].achieved_n);
   }
-  return force;
+  return force + ed_n;
 }
 
 // Paper section 4: beta_hat = 0 without command and in emergency; applied only
@@ -568,7 +569,8 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
 
   const Masses m = masses(in, s.faults);
   bool pressures_ok = true, ed_ok = true;
-  const double nominal = nominal_force(in, pressures_ok, ed_ok);
+  double nominal_ed_n = 0;
+  const double nominal = nominal_force(in, pressures_ok, ed_ok, nominal_ed_n);
   s.faults.pressure_stale = !pressures_ok;
   s.faults.ed_stale = !ed_ok;
 
@@ -588,9 +590,17 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   }
   const std::size_t train_axle_count = t.bogie_count() * kAxlesPerBogie;
   // Wheels can be compared only where none can slip: a brake applied but its
-  // force still below what the poorest rail carries (before the cylinders fill).
+  // force still below what the poorest rail carries (before the cylinders
+  // fill). EP's force by the cylinders' model of what was sent, not as
+  // measured: none can act before the dead time, and a transducer stuck high
+  // would read as a force from the first period and keep the wheels from ever
+  // being compared (then a worn wheel is the reference, and every other axle
+  // reads as sliding all through the brake).
+  double sent_force_n = nominal_ed_n;
+  for (std::size_t b = 0; b < t.bogie_count(); ++b)
+    sent_force_n += bogie_force_n(t.brake, bogie_friction(b), bogie_supervision_.expected_pa(b));
   const bool rolling = braking && !emergency && pressures_ok && ed_ok &&
-                       nominal < WheelCalibration::kRollingBelowDecelMps2 * m.equivalent_total_kg;
+                       sent_force_n < WheelCalibration::kRollingBelowDecelMps2 * m.equivalent_total_kg;
   wheels_.correct(std::span(train_axles.data(), train_axle_count), std::span(present.data(), train_axle_count),
                   rolling);
   std::size_t n_axles = 0;
@@ -605,16 +615,24 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   // The EBCU judges the sliding degree of every axle itself (paper 4.2), not
   // only from the WSP flags: an axle well below the reference slides before
   // its WSP unit starts dumping, and then beta_hat must already not fall.
+  // But a sliding wheel, with a few hundredths of its share of the train's
+  // inertia, reaches its WSP unit's threshold within a fraction of a second:
+  // one that stays below the others unflagged for slide_confirm_s is a wheel
+  // of another diameter or a sensor, not a slide. Counted as one it would
+  // hold the correction off and blind the supervision for the whole brake.
   // The adaptive mode's estimator reads the train's speed as the mean of its
   // rolling axles: the fastest carries a phonic wheel's jitter whole, and
   // the reference's rate limits clip it unevenly; the mean of n has 1/sqrt(n) of it.
   double rolling_sum_mps = 0;
   std::size_t rolling_axles = 0;
-  for (std::size_t a = 0; a < n_axles; ++a) {
-    const bool slips = speed - axles[a].speed_mps > k.slide_slip_mps + k.slide_slip_ratio * speed;
-    sliding = sliding || slips;
-    if (!slips && !axles[a].sliding) {
-      rolling_sum_mps += axles[a].speed_mps;
+  for (std::size_t a = 0; a < train_axle_count; ++a) {
+    if (!present[a]) continue;
+    const AxleReading& axle = train_axles[a];
+    const bool slips = speed - axle.speed_mps > k.slide_slip_mps + k.slide_slip_ratio * speed;
+    unconfirmed_slip_s_[a] = slips && !axle.sliding ? unconfirmed_slip_s_[a] + dt_ : 0.0;
+    sliding = sliding || (slips && unconfirmed_slip_s_[a] < k.slide_confirm_s);
+    if (!slips && !axle.sliding) {
+      rolling_sum_mps += axle.speed_mps;
       ++rolling_axles;
     }
   }

@@ -96,6 +96,7 @@ std::vector<std::string> validate(const Config& config) {
   require(k.pi_kp >= 0 && k.pi_ki >= 0, "control.pi_kp", "PI gains non-negative");
   require(k.pi_limit_mps2 > 0 && k.pi_limit_mps2 <= 2, "control.pi_limit_mps2", "in (0, 2] m/s^2");
   require(k.slide_hold_s >= 0 && k.slide_hold_s < 10, "control.slide_hold_s", "0 to 10 s");
+  require(k.slide_confirm_s > 0 && k.slide_confirm_s <= 10, "control.slide_confirm_s", "in (0, 10] s");
   require(k.slide_slip_mps > 0 && k.slide_slip_mps < 5, "control.slide_slip_mps", "in (0, 5) m/s");
   require(k.slide_slip_ratio >= 0 && k.slide_slip_ratio < 0.5, "control.slide_slip_ratio", "0 to 0.5");
   require(k.ride_through_s >= 0 && k.ride_through_s <= 5, "control.ride_through_s", "0 to 5 s");

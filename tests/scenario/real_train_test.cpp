@@ -132,3 +132,45 @@ TEST(TrueTrain, WornWheelsKeepDecelInThePapersEnvelope) {
     EXPECT_NEAR(d.avg_decel_diff, base.avg_decel_diff, 0.03) << actual;
   }
 }
+
+// A transducer stuck high reads as a brake from the first period: the wheels
+// were compared only while the measured force was below any rail's limit, so
+// they never were, the worn wheel became the reference and every other axle
+// read as sliding through the whole brake, holding the correction off. Decel
+// stopped 379 % long downhill (+12 % without the worn wheel). The wheels are
+// now compared while the force sent can have reached no cylinder.
+TEST(TrueTrain, AWornWheelIsFoundWhenATransducerStuckHighReadsABrakeFromTheStart) {
+  const std::string train =
+      "name = \"stuck-high-worn-wheel\"\n[train]\nload = \"AW2\"\ninitial_speed_kmh = 70\n"
+      "[command]\nmode = \"service\"\nlevel = 35\n[track]\ngradient_per_mille = -30\n"
+      "[actual]\npressure_sensor_stuck_kpa = { 2 = 450 }\n";
+  const auto worn = bpl::parse_scenario(train + "wheel_diameter_factor = { 1 = 0.96 }\n", "worn.toml");
+  const auto unworn = bpl::parse_scenario(train, "unworn.toml");
+  for (const auto mode : {bc::Mode::decel, bc::Mode::adaptive}) {
+    const auto w = run(worn, mode), r = run(unworn, mode);
+    EXPECT_TRUE(w.stopped);
+    EXPECT_NEAR(w.avg_decel_diff, r.avg_decel_diff, 0.01) << static_cast<int>(mode);
+    EXPECT_NEAR(w.stop_distance_error_pct, r.stop_distance_error_pct, 1.0) << static_cast<int>(mode);
+  }
+}
+
+// Wheels further apart than any two within their wear limits (0.90 against
+// 1.02: 13 %) are not learnt. The worn pair reads 13 % fast and is the
+// reference; every other axle stays below it with no WSP flag, which is no
+// slide, so the correction acts (it held off all brake long: decel 0.25 short
+// on average, 116 % long). What is left is the reference's own error: it and
+// its deceleration read 13 % high, so the train brakes about target / 1.13.
+TEST(TrueTrain, WheelsBeyondTheCalibrationDoNotHoldTheCorrectionOff) {
+  const auto s = bpl::parse_scenario(
+      "name = \"wheels-apart\"\n[train]\nload = \"AW2\"\ninitial_speed_kmh = 100\ned_enabled = true\n"
+      "[command]\nmode = \"service\"\nlevel = 40\n[track]\ngradient_per_mille = -30\n"
+      "[actual]\ntacho_pulses_per_rev = 90\nfriction_factor = 0.7\n"
+      "wheel_diameter_factor = [0.9, 0.9, 1.02, 1.02, 1.02, 1.02, 1.02, 1.02]\n",
+      "wheels-apart.toml");
+  for (const auto mode : {bc::Mode::decel, bc::Mode::adaptive}) {
+    const auto m = run(s, mode);
+    EXPECT_TRUE(m.stopped);
+    EXPECT_GT(m.avg_decel_diff, -0.1) << static_cast<int>(mode);
+    EXPECT_LT(m.stop_distance_error_pct, 25) << static_cast<int>(mode);
+  }
+}

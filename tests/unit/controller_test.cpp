@@ -415,13 +415,38 @@ TEST(Controller, AnAxleWellBelowTheReferenceCountsAsSlidingWithoutItsFlag) {
   const double before = brake_until(loop, controller, 7);
   ASSERT_GT(before, 0.2);
   loop.true_friction_motor = loop.true_friction_trailer = 0.25;  // beta_hat falls...
-  while (loop.time < 10) {
+  const double slide_end_s = 7 + 0.9 * loop.config.control.slide_confirm_s;
+  while (loop.time < slide_end_s + loop.config.control.slide_hold_s - 0.02) {
     auto in = loop.inputs();
-    in.bogies[3].axle_speed_mps[1] = loop.speed - 1.5;  // ...but an unflagged axle is 1.5 m/s slow
+    if (loop.time < slide_end_s) in.bogies[3].axle_speed_mps[1] = loop.speed - 1.5;  // ...but an unflagged axle is 1.5 m/s slow
     const auto& out = controller.step(in);
     ASSERT_GE(out.status.beta_hat_final, before) << loop.time;
     loop.advance(out);
   }
+}
+
+// A wheel of another diameter than the calibration knows (beyond its wear
+// limits), or a sensor reading low, keeps its axle below the reference with
+// no WSP flag for the whole brake: once that has lasted slide_confirm_s it
+// is no slide, and the correction and the supervision act again.
+TEST(Controller, AnAxleThatStaysBelowTheReferenceUnflaggedIsNoSlide) {
+  PointMassLoop loop;
+  loop.true_friction_motor = loop.true_friction_trailer = 0.5;
+  bc::Controller controller(loop.config);
+  const double before = brake_until(loop, controller, 7);
+  loop.true_friction_motor = loop.true_friction_trailer = 0.25;
+  double error_seen = 0;
+  while (loop.time < 12) {
+    auto in = loop.inputs();
+    in.bogies[3].axle_speed_mps[1] = loop.speed - 1.5;
+    const auto& out = controller.step(in);
+    error_seen = std::min(error_seen, out.status.decel_error_mps2);
+    loop.advance(out);
+  }
+  // The train is a third weaker: the correction adds force well beyond the dead zone...
+  EXPECT_LT(controller.outputs().status.beta_hat_final, before - 2 * loop.config.control.dead_zone_mps2);
+  // ...and the supervision judged the shortfall on the way (it holds its last judgement through a slide).
+  EXPECT_LT(error_seen, -0.1);
 }
 
 TEST(Controller, DeadZoneHoldsSmallChangesButNotTheirAccumulation) {

@@ -51,6 +51,7 @@ dead_zone_mps2 = 0.06
 beta_limit_mps2 = 0.9
 beta_rate_mps3 = 0.3
 slide_hold_s = 1.2
+slide_confirm_s = 1.3
 slide_slip_mps = 0.35
 slide_slip_ratio = 0.03
 ride_through_s = 0.4
@@ -94,7 +95,7 @@ rollback_kmh = 0.2
   const auto& k = g.control.control;
   const std::pair<double, double> control[] = {
       {k.lambda_per_s, 1.1}, {k.delay_s, 4.2}, {k.dead_zone_mps2, 0.06}, {k.beta_limit_mps2, 0.9},
-      {k.beta_rate_mps3, 0.3}, {k.slide_hold_s, 1.2}, {k.slide_slip_mps, 0.35}, {k.slide_slip_ratio, 0.03},
+      {k.beta_rate_mps3, 0.3}, {k.slide_hold_s, 1.2}, {k.slide_confirm_s, 1.3}, {k.slide_slip_mps, 0.35}, {k.slide_slip_ratio, 0.03},
       {k.ride_through_s, 0.4}, {k.pi_kp, 0.55}, {k.pi_ki, 0.45}, {k.pi_limit_mps2, 0.8},
       {k.measured_decel_tau_s, 0.25}, {k.reference_decel_limit_mps2, 2.1}, {k.reference_accel_limit_mps2, 1.6}};
   for (std::size_t i = 0; i < std::size(control); ++i)

@@ -131,14 +131,14 @@ TEST(WheelCalibration, ASlippingOrSlidingAxleIsNotLearntAsAWornWheel) {
   // Axle 8 slips 3 % (under the slide thresholds) while braking: not rolling, nothing learnt.
   for (int k = 0; k < 500; ++k) corrected(wheels, 30, false, 0.03);
   EXPECT_NEAR(wheels.ratio(7), 1.0, 1e-12);
-  // Rolling by the caller's word but one axle flagged, or 8 % off: not learnt either.
+  // Rolling by the caller's word but one axle flagged, or 15 % off (more than any two wheels within their wear limits): not learnt either.
   std::array<AxleReading, 8> axles{};
   for (auto& a : axles) a = {30, false};
   axles[7] = {25, true};
   const std::array<bool, 8> all{true, true, true, true, true, true, true, true};
   wheels.correct(axles, all, true);
   for (auto& a : axles) a = {30, false};
-  axles[7].speed_mps = 30 * 0.92;
+  axles[7].speed_mps = 30 * 0.85;
   wheels.correct(axles, all, true);
   // A bogie without a reading this period: the others are corrected, nothing learnt.
   for (auto& a : axles) a = {30, false};

@@ -122,7 +122,8 @@ class Controller {
   double commanded_decel(const CommandInput& cmd, double speed) const noexcept;
   void supervise(const Inputs& in, bool braking, bool watched, double load_ratio) noexcept;
   void hold(const Inputs& in, bool braking, double speed, bool speed_ok, const Masses& m) noexcept;
-  double nominal_force(const Inputs& in, bool& pressures_ok, bool& ed_ok) const noexcept;
+  // F_B_nom from the feedback; ed_n is its ED part.
+  double nominal_force(const Inputs& in, bool& pressures_ok, bool& ed_ok, double& ed_n) const noexcept;
   double disturbance_correction(bool braking, bool usable, bool sliding, double speed,
                                 double nominal_decel) noexcept;
   double pi_correction(bool braking, bool sliding, double target, double measured) noexcept;
@@ -160,6 +161,7 @@ class Controller {
   double applied_beta_ = 0;  // beta_hat_final after beta_rate_mps3
   double beta_hat_ = 0;
   double since_slide_s_ = 1e9;
+  std::array<double, kMaxBogies * kAxlesPerBogie> unconfirmed_slip_s_{};  // below the reference, unflagged, this long
   double rolling_mean_speed_mps_ = 0;
   double beta_final_ = 0;
   double pi_integral_ = 0;

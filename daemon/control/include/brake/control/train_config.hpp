@@ -86,6 +86,7 @@ struct ControlConfig {
   double beta_limit_mps2 = 1.0;     // |beta_hat_final| bound: a failed sensor cannot ask for unlimited force
   SlideRule slide_rule = SlideRule::hold;
   double slide_hold_s = 1.0;        // a slide flag counts this long after it clears (anti-skid rule)
+  double slide_confirm_s = 1.0;     // an axle below the reference unflagged longer than this is no slide
   double slide_slip_mps = 0.3;      // an axle this much (plus slide_slip_ratio of the speed) below the
   double slide_slip_ratio = 0.02;   //   reference slides, whether or not its WSP unit flags it yet
   double ride_through_s = 0.5;      // unusable feedback shorter than this keeps beta_hat (a late frame is not a new brake)

@@ -5,7 +5,7 @@
 // reference speed, and every other axle would look as if it slid (3 % of
 // 140 km/h is more than the slide threshold). The ratio of each axle to the
 // median of all is averaged over every period in which every axle rolls
-// (none flagged, all within 5 % of the median, above 5 m/s where pulse timing
+// (none flagged, all within 12 % of the median, above 5 m/s where pulse timing
 // is fine), over the last minute of such periods at most; readings are
 // divided by it. The caller says when the wheels cannot slip: under traction
 // or a real brake force a slipping axle would be learnt as a worn wheel. Only
@@ -22,7 +22,8 @@ class WheelCalibration {
  public:
   static constexpr std::size_t kMaxAxles = kMaxBogies * kAxlesPerBogie;
   static constexpr double kMinSpeedMps = 5.0;
-  static constexpr double kMaxRatioError = 0.05;  // wheels turned within 5 % of nominal
+  // A new wheel against one at its wear limit (840 against 770 mm) reads 9 % apart.
+  static constexpr double kMaxRatioError = 0.12;
   static constexpr double kWindowS = 60.0;
   // Below this braking force per mass no wheel slips on any rail a train runs on (adhesion 0.01 at least).
   static constexpr double kRollingBelowDecelMps2 = 0.1;
