@@ -128,7 +128,7 @@ TEST(Adaptive, OnAPoorRailTheCreepBeforeASlideTakesNoForceAwayAndTheValvesWearAs
 // pads, level and 20 per mille up and down (plant/campaigns/poor-rail.toml):
 // the adaptive mode stops no more than 4 % beyond nominal's stop or the
 // ideal one, whichever is longer (3.6 % at most), and wears the valves
-// less than nominal (0.62 of its actions). Holding
+// less than nominal (0.61 of its actions). Holding
 // what the creep before a slide made it learn, it stopped up to 16 % beyond
 // and took twice nominal's valve actions.
 TEST(Adaptive, OnRailOfAnyPoorAdhesionItStopsAsNominalDoesAndWearsTheValvesLess) {
