@@ -620,6 +620,11 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   // one that stays below the others unflagged for slide_confirm_s is a wheel
   // of another diameter or a sensor, not a slide. Counted as one it would
   // hold the correction off and blind the supervision for the whole brake.
+  // That time is summed until the axle has been clear for slide_hold_s: at
+  // low speed a phonic wheel's reading dips below the threshold and back
+  // from one period to the next. Nor is a dip of a period or two a slide
+  // (a window with no edge in it): a sliding wheel stays below for hundreds
+  // of ms, and across 32 axles such dips kept a slow stop "sliding" for 5 s.
   // The adaptive mode's estimator reads the train's speed as the mean of its
   // rolling axles: the fastest carries a phonic wheel's jitter whole, and
   // the reference's rate limits clip it unevenly; the mean of n has 1/sqrt(n) of it.
@@ -629,8 +634,13 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
     if (!present[a]) continue;
     const AxleReading& axle = train_axles[a];
     const bool slips = speed - axle.speed_mps > k.slide_slip_mps + k.slide_slip_ratio * speed;
-    unconfirmed_slip_s_[a] = slips && !axle.sliding ? unconfirmed_slip_s_[a] + dt_ : 0.0;
-    sliding = sliding || (slips && unconfirmed_slip_s_[a] < k.slide_confirm_s);
+    auto& unconfirmed = unconfirmed_slips_[a];
+    unconfirmed.below_s = slips ? unconfirmed.below_s + dt_ : 0.0;
+    unconfirmed.clear_s = slips || axle.sliding ? 0.0 : unconfirmed.clear_s + dt_;
+    if (axle.sliding || unconfirmed.clear_s >= k.slide_hold_s) unconfirmed.slipping_s = 0;
+    else if (slips) unconfirmed.slipping_s += dt_;
+    sliding = sliding || (slips && unconfirmed.below_s > kSlipQualifyS - 0.5 * dt_ &&
+                          unconfirmed.slipping_s < k.slide_confirm_s);
     if (!slips && !axle.sliding) {
       rolling_sum_mps += axle.speed_mps;
       ++rolling_axles;

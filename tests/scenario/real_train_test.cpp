@@ -174,3 +174,25 @@ TEST(TrueTrain, WheelsBeyondTheCalibrationDoNotHoldTheCorrectionOff) {
     EXPECT_LT(m.stop_distance_error_pct, 25) << static_cast<int>(mode);
   }
 }
+
+// Below 5 m/s the wheels are not compared (pulse timing is coarse), so on a
+// stop from 16 km/h an 8-car train's 32 wheels read their wear (1.5 % apart)
+// and their phonic wheels' dips, and some axle was always below the
+// reference: the train counted as sliding and the adaptive correction was
+// held off for seconds (on seeds 1, 3, 4, 5 it stopped 68-95 % long against
+// 40 % with wheels all alike, the rest being a weak train's build-up).
+TEST(TrueTrain, OnASlowStopWornWheelsAndPhonicDipsDoNotHoldTheCorrectionOff) {
+  const auto eight = brake::config::load_gateway_config(kEightCars);
+  const std::string train =
+      "name = \"slow-stop\"\n[train]\nload = \"AW2\"\ninitial_speed_kmh = 16\n[command]\nmode = \"service\"\n"
+      "level = 66\n[track]\ngradient_per_mille = -20\n[actual]\ntacho_pulses_per_rev = 90\nfriction_factor = 0.7\n";
+  const auto alike = run(bpl::parse_scenario(train, "alike.toml"), bc::Mode::adaptive, eight);
+  for (const int seed : {1, 3, 4, 5}) {
+    const auto worn = run(bpl::parse_scenario(train + "[variation]\nwheel_diameter_factor = 0.015\n[sensors]\nseed = " +
+                                                  std::to_string(seed) + "\n",
+                                              "worn.toml"),
+                          bc::Mode::adaptive, eight);
+    EXPECT_NEAR(worn.stop_distance_error_pct, alike.stop_distance_error_pct, 3.0) << seed;
+    EXPECT_NEAR(worn.avg_decel_diff, alike.avg_decel_diff, 0.01) << seed;
+  }
+}

@@ -449,6 +449,26 @@ TEST(Controller, AnAxleThatStaysBelowTheReferenceUnflaggedIsNoSlide) {
   EXPECT_LT(error_seen, -0.1);
 }
 
+// At low speed a phonic wheel's window may hold no edge, and its reading dips
+// for a period. Such dips, one axle after another every few periods, are no
+// slide: the correction acts as without them.
+TEST(Controller, AReadingThatDipsForAPeriodAtATimeIsNoSlide) {
+  const auto final_after_weakening = [](bool dips) {
+    PointMassLoop loop;
+    loop.true_friction_motor = loop.true_friction_trailer = 0.5;
+    bc::Controller controller(loop.config);
+    brake_until(loop, controller, 7);
+    loop.true_friction_motor = loop.true_friction_trailer = 0.25;
+    for (int period = 0; loop.time < 12; ++period) {
+      auto in = loop.inputs();
+      if (dips && period % 4 == 0) in.bogies[(period / 4) % 4].axle_speed_mps[period % 8 / 4] = loop.speed - 1.5;
+      loop.advance(controller.step(in));
+    }
+    return controller.outputs().status.beta_hat_final;
+  };
+  EXPECT_NEAR(final_after_weakening(true), final_after_weakening(false), 0.01);
+}
+
 TEST(Controller, DeadZoneHoldsSmallChangesButNotTheirAccumulation) {
   PointMassLoop loop;
   loop.config.control.beta_rate_mps3 = 0;  // the paper's steps, as they come out of the dead zone

@@ -161,7 +161,13 @@ class Controller {
   double applied_beta_ = 0;  // beta_hat_final after beta_rate_mps3
   double beta_hat_ = 0;
   double since_slide_s_ = 1e9;
-  std::array<double, kMaxBogies * kAxlesPerBogie> unconfirmed_slip_s_{};  // below the reference, unflagged, this long
+  struct UnconfirmedSlip {
+    double below_s = 0;     // below the reference this long without a break
+    double slipping_s = 0;  // below the reference with no WSP flag, summed ...
+    double clear_s = 0;     // ... until it has been clear for slide_hold_s
+  };
+  static constexpr double kSlipQualifyS = 0.03;  // below for less is a reading's dip, not a slide
+  std::array<UnconfirmedSlip, kMaxBogies * kAxlesPerBogie> unconfirmed_slips_{};
   double rolling_mean_speed_mps_ = 0;
   double beta_final_ = 0;
   double pi_integral_ = 0;
