@@ -127,7 +127,7 @@ TEST(Adaptive, OnAPoorRailTheCreepBeforeASlideTakesNoForceAwayAndTheValvesWearAs
 // Rail of every adhesion from 0.05 to 0.13 under weak, nominal and strong
 // pads, level and 20 per mille up and down (plant/campaigns/poor-rail.toml):
 // the adaptive mode stops no more than 4 % beyond nominal's stop or the
-// ideal one, whichever is longer (3.6 % at most), and wears the valves
+// ideal one, whichever is longer (3.3 % at most), and wears the valves
 // less than nominal (0.61 of its actions). Holding
 // what the creep before a slide made it learn, it stopped up to 16 % beyond
 // and took twice nominal's valve actions.
