@@ -443,7 +443,7 @@ TEST(Controller, AnAxleThatStaysBelowTheReferenceUnflaggedIsNoSlide) {
     error_seen = std::min(error_seen, out.status.decel_error_mps2);
     loop.advance(out);
   }
-  // The train is a third weaker: the correction adds force well beyond the dead zone...
+  // The pads lost half their friction: the correction adds force well beyond the dead zone...
   EXPECT_LT(controller.outputs().status.beta_hat_final, before - 2 * loop.config.control.dead_zone_mps2);
   // ...and the supervision judged the shortfall on the way (it holds its last judgement through a slide).
   EXPECT_LT(error_seen, -0.1);
