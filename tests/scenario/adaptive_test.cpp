@@ -166,7 +166,7 @@ TEST(Adaptive, OnRailOfAnyPoorAdhesionItStopsAsNominalDoesAndWearsTheValvesLess)
 // mille. Issue 11's fleet goal holds on them: after the build-up within 0.10
 // to p99 (0.087), better than decel at p50, p95 and p99, and with no more
 // valve actions than nominal (356 against 359 at p50, fewer at p99). With
-// the faults (fleet.toml) 21 of the 54 trains whose faults act in the brake
+// the faults (fleet.toml) 20 of the 54 trains whose faults act in the brake
 // go beyond 0.10 in this mode, and every one in decel: a bogie or a traction
 // unit lost at once is answered only after the cylinders' dead time and lag.
 TEST(Adaptive, OnTheFleetWithoutItsFaultsItHoldsATenthToP99AndWearsTheValvesNoMoreThanNominal) {
