@@ -144,7 +144,7 @@ void campaign(benchmark::State& state, const std::string& text, unsigned threads
   double runs = 0;
   for (auto _ : state) {
     const auto results = bpl::run_campaign(c, {}, threads);
-    benchmark::DoNotOptimize(bpl::summarise(c, results));
+    benchmark::DoNotOptimize(bpl::summarise(c, bpl::metrics_of(results)));
     runs += static_cast<double>(results.size());
   }
   state.counters["runs_per_s"] = benchmark::Counter(runs, benchmark::Counter::kIsRate);

@@ -116,7 +116,8 @@ int run_campaign(const std::string& name_or_file, const std::string& config_file
   const auto start = std::chrono::steady_clock::now();
   const auto results = bpl::run_campaign(campaign, train, jobs);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const auto summary = bpl::summarise(campaign, results);
+  const auto metrics = bpl::metrics_of(results);
+  const auto summary = bpl::summarise(campaign, metrics);
   if (json) {
     for (std::size_t i = 0; i < results.size(); ++i) std::cout << bpl::campaign_run_json(campaign, i, results[i]).dump() << "\n";
   } else {
@@ -129,7 +130,7 @@ int run_campaign(const std::string& name_or_file, const std::string& config_file
   }
   if (!plot.empty()) {
     std::ofstream(plot) << bpl::heat_map_svg("campaign " + campaign.name,
-                                             bpl::heat_map(campaign, results, campaign.plot_x, campaign.plot_y));
+                                             bpl::heat_map(campaign, metrics, campaign.plot_x, campaign.plot_y));
   }
   if (!worst_dir.empty())
     for (const auto& f : bpl::write_worst_cases(worst_dir, campaign, summary)) std::cerr << "worst case: " << f.string() << "\n";

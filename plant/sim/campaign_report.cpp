@@ -4,7 +4,6 @@
 #include <fstream>
 #include <sstream>
 
-#include "brake/plant/lockstep.hpp"
 #include "matrix.hpp"
 #include "report.hpp"
 
@@ -23,13 +22,20 @@ std::string run_text(const Campaign& c, std::size_t index) {
 
 }  // namespace
 
-std::vector<Metrics> run_campaign(const Campaign& campaign, const config::GatewayConfig& train, unsigned threads) {
-  std::vector<Metrics> results(campaign.runs());
+std::vector<RunResult> run_campaign(const Campaign& campaign, const config::GatewayConfig& train, unsigned threads) {
+  std::vector<RunResult> results(campaign.runs());
   for_each_run(results.size(), threads, [&](std::size_t i) {
     const auto run = campaign.run(i);
-    results[i] = run_lockstep(campaign.scenario(run), run.mode, train).metrics;
+    results[i] = run_lockstep(campaign.scenario(run), run.mode, train);
   });
   return results;
+}
+
+std::vector<Metrics> metrics_of(const std::vector<RunResult>& results) {
+  std::vector<Metrics> metrics;
+  metrics.reserve(results.size());
+  for (const auto& r : results) metrics.push_back(r.metrics);
+  return metrics;
 }
 
 void print_campaign_summary(std::ostream& out, const Campaign& c, const std::vector<ModeSummary>& summary) {
@@ -69,9 +75,9 @@ void print_campaign_summary(std::ostream& out, const Campaign& c, const std::vec
     }
 }
 
-nlohmann::json campaign_run_json(const Campaign& c, std::size_t index, const Metrics& metrics) {
+nlohmann::json campaign_run_json(const Campaign& c, std::size_t index, const RunResult& result) {
   const auto run = c.run(index);
-  auto j = metrics_json(c.bases[run.base].name, std::string(control::mode_name(run.mode)), metrics);
+  auto j = run_json(c.bases[run.base].name, std::string(control::mode_name(run.mode)), result);
   j["run"] = index;
   j["seed"] = run.seed;
   auto& parameters = j["parameters"] = nlohmann::json::object();

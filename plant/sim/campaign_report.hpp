@@ -10,14 +10,17 @@
 #include <nlohmann/json.hpp>
 
 #include "brake/plant/campaign_summary.hpp"
+#include "brake/plant/lockstep.hpp"
 
 namespace brake::plant {
 
-// results[i] is run i's; runs whose scenario names no train run on `train`.
-std::vector<Metrics> run_campaign(const Campaign& campaign, const config::GatewayConfig& train, unsigned threads);
+// results[i] is run i's, without its trace; runs whose scenario names no train run on `train`.
+std::vector<RunResult> run_campaign(const Campaign& campaign, const config::GatewayConfig& train, unsigned threads);
+std::vector<Metrics> metrics_of(const std::vector<RunResult>& results);
 
 void print_campaign_summary(std::ostream& out, const Campaign& campaign, const std::vector<ModeSummary>& summary);
-nlohmann::json campaign_run_json(const Campaign& campaign, std::size_t run, const Metrics& metrics);
+// Its metrics, the faults the gateway raised and the bogies it failed, its parameters.
+nlohmann::json campaign_run_json(const Campaign& campaign, std::size_t run, const RunResult& result);
 // One scenario file per mode and metric, the run of its worst value: DIR/CAMPAIGN-MODE-METRIC.toml. Returns the files.
 std::vector<std::filesystem::path> write_worst_cases(const std::filesystem::path& dir, const Campaign& campaign,
                                                      const std::vector<ModeSummary>& summary);

@@ -146,8 +146,8 @@ TEST(Adaptive, OnRailOfAnyPoorAdhesionItStopsAsNominalDoesAndWearsTheValvesLess)
     for (std::size_t j = 0; j < c.runs(); ++j) {
       const auto n = c.run(j);
       if (n.mode != bc::Mode::nominal || !same_train(a, n)) continue;
-      const auto& ma = results[i];
-      const auto& mn = results[j];
+      const auto& ma = results[i].metrics;
+      const auto& mn = results[j].metrics;
       ASSERT_TRUE(ma.stopped) << i;
       const double ideal_m = ma.stop_distance_m - ma.stop_distance_error_m;
       worst = std::max(worst, ma.stop_distance_m / std::max(mn.stop_distance_m, ideal_m));
@@ -172,7 +172,7 @@ TEST(Adaptive, OnRailOfAnyPoorAdhesionItStopsAsNominalDoesAndWearsTheValvesLess)
 TEST(Adaptive, OnTheFleetWithoutItsFaultsItHoldsATenthToP99AndWearsTheValvesNoMoreThanNominal) {
   const auto c = bpl::load_campaign(BRAKE_SOURCE_DIR "/plant/campaigns/fleet-healthy.toml",
                                     BRAKE_SOURCE_DIR "/plant/scenarios", brake::config::GatewayConfig{});
-  const auto summaries = bpl::summarise(c, bpl::run_campaign(c, {}, 2));
+  const auto summaries = bpl::summarise(c, bpl::metrics_of(bpl::run_campaign(c, {}, 2)));
   auto of = [&](bc::Mode mode, std::string_view metric) -> bpl::Distribution {
     const auto s = std::find_if(summaries.begin(), summaries.end(), [&](const auto& m) { return m.mode == mode; });
     const auto k = std::find_if(bpl::kCampaignMetrics.begin(), bpl::kCampaignMetrics.end(),

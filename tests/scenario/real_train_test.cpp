@@ -115,7 +115,12 @@ seeds = [2, 5]
         "[command]\nmode = \"service\"\nlevel = 100\n[sensors]\nseed = " + std::to_string(r.seed) +
             "\n[actual]\nfriction_factor = " + factor + "\n",
         kScenarios + "/friction-0.5.toml");
-    EXPECT_EQ(bpl::metrics_json("x", "m", results[i]), bpl::metrics_json("x", "m", run(by_hand, r.mode))) << i;
+    const auto alone = bpl::run_lockstep(by_hand, r.mode, {});
+    EXPECT_EQ(bpl::metrics_json("x", "m", results[i].metrics), bpl::metrics_json("x", "m", alone.metrics)) << i;
+    // Its JSON line carries what the gateway raised, as brake-sim --json does for the run alone.
+    const auto line = bpl::campaign_run_json(c, i, results[i]);
+    EXPECT_EQ(line.at("faults"), bpl::run_json("x", "m", alone).at("faults")) << i;
+    EXPECT_EQ(line.at("failed_bogies"), alone.bogies_failed) << i;
   }
 }
 
