@@ -32,6 +32,7 @@ Controller::Controller(const Config& config)
                      AdaptivePast{adaptive_, 0}} {
   const auto errors = validate(config);
   if (!errors.empty()) throw std::invalid_argument("invalid configuration: " + errors.front());
+  since_bogie_slide_s_.fill(since_slide_s_);
   // Where a computed pressure is not finite, the bogie gets its AW3 full-service pressure.
   const auto& t = config_.train;
   double max_decel = 0;
@@ -327,7 +328,10 @@ void Controller::supervise(const Inputs& in, bool braking, bool watched, double 
     const auto& bogie = in.bogies[b];
     measured[b] = bogie.cylinder_pressure_pa;
     have[b] = bogie.pressure_valid && std::isfinite(bogie.cylinder_pressure_pa);
-    wsp[b] = bogie.sliding[0] || bogie.sliding[1] || since_slide_s_ < config_.control.slide_hold_s;
+    // Its own WSP activity, not the train's: a bogie that stops following its
+    // target while another bogie's WSP cycles is failed all the same (on poor
+    // rail a bogie cut out went unnoticed for the 24 s the others slid).
+    wsp[b] = bogie.sliding[0] || bogie.sliding[1] || since_bogie_slide_s_[b] < config_.control.slide_hold_s;
     backup[b] = bogie.backup_active && bogie.speed_valid;
   }
   bogie_supervision_.update(braking, t.bogie_count(), out_.target_pressure_pa, measured, have, wsp, backup);
@@ -630,6 +634,7 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   // the reference's rate limits clip it unevenly; the mean of n has 1/sqrt(n) of it.
   double rolling_sum_mps = 0;
   std::size_t rolling_axles = 0;
+  std::bitset<kMaxBogies> bogie_sliding;
   for (std::size_t a = 0; a < train_axle_count; ++a) {
     if (!present[a]) continue;
     const AxleReading& axle = train_axles[a];
@@ -639,8 +644,10 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
     unconfirmed.clear_s = slips || axle.sliding ? 0.0 : unconfirmed.clear_s + dt_;
     if (axle.sliding || unconfirmed.clear_s >= k.slide_hold_s) unconfirmed.slipping_s = 0;
     else if (slips) unconfirmed.slipping_s += dt_;
-    sliding = sliding || (slips && unconfirmed.below_s > kSlipQualifyS - 0.5 * dt_ &&
-                          unconfirmed.slipping_s < k.slide_confirm_s);
+    const bool slides = axle.sliding || (slips && unconfirmed.below_s > kSlipQualifyS - 0.5 * dt_ &&
+                                         unconfirmed.slipping_s < k.slide_confirm_s);
+    sliding = sliding || slides;
+    if (slides) bogie_sliding.set(a / kAxlesPerBogie);
     if (!slips && !axle.sliding) {
       rolling_sum_mps += axle.speed_mps;
       ++rolling_axles;
@@ -652,6 +659,8 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   speed_noise_.update(rolling_mean_speed_mps_, speed_ok && rolling_axles == n_axles && !sliding);
   // WSP flags blink between dump cycles: a slide counts until slide_hold_s after the last one.
   since_slide_s_ = sliding ? 0.0 : since_slide_s_ + dt_;
+  for (std::size_t b = 0; b < t.bogie_count(); ++b)
+    since_bogie_slide_s_[b] = bogie_sliding[b] ? 0.0 : since_bogie_slide_s_[b] + dt_;
   sliding = since_slide_s_ < k.slide_hold_s;
 
   out_.emergency = emergency;

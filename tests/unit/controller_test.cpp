@@ -469,6 +469,34 @@ TEST(Controller, AReadingThatDipsForAPeriodAtATimeIsNoSlide) {
   EXPECT_NEAR(final_after_weakening(true), final_after_weakening(false), 0.01);
 }
 
+// On rail that cannot carry the brake one bogie's WSP cycles for the whole
+// stop. Another bogie whose cylinder stops filling (cut out) is failed all
+// the same, and its force goes to the others; the dumping bogie is not
+// failed. Judged by the train's slides, no bogie was judged while any slid.
+TEST(Controller, ABogieCutOutWhileAnotherBogiesWspCyclesIsFailed) {
+  PointMassLoop loop;
+  // How this loop's cylinders follow: a period late, through 0.3 s.
+  loop.config.supervision.cylinder_dead_time_s = loop.config.control.period_s;
+  loop.config.supervision.cylinder_tau_s = 0.3;
+  bc::Controller controller(loop.config);
+  brake_until(loop, controller, 2);
+  std::uint16_t failed_at_4s = 0;
+  while (loop.time < 8) {
+    // Bogie 4 dumps for 0.3 s of every second: the flags never stay clear for slide_hold_s.
+    const bool dumping = std::fmod(loop.time, 1.0) < 0.3;
+    auto in = loop.inputs();
+    in.bogies[3].sliding = {dumping, false};
+    const auto& out = controller.step(in);
+    loop.advance(out);
+    loop.pressure[1] = 0;  // bogie 2: cut out
+    if (dumping) loop.pressure[3] *= 0.9;
+    if (loop.time < 4) failed_at_4s = out.status.failed_bogies;
+  }
+  EXPECT_EQ(failed_at_4s, 1u << 1) << "failed within 2 s of the cut-out";
+  EXPECT_EQ(controller.outputs().status.failed_bogies, 1u << 1);
+  EXPECT_TRUE(controller.outputs().status.faults.bogie_fault);
+}
+
 TEST(Controller, DeadZoneHoldsSmallChangesButNotTheirAccumulation) {
   PointMassLoop loop;
   loop.config.control.beta_rate_mps3 = 0;  // the paper's steps, as they come out of the dead zone

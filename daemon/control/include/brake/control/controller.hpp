@@ -160,7 +160,8 @@ class Controller {
   double gap_s_ = 0;         // how long the feedback has been unusable while braking
   double applied_beta_ = 0;  // beta_hat_final after beta_rate_mps3
   double beta_hat_ = 0;
-  double since_slide_s_ = 1e9;
+  double since_slide_s_ = 1e9;  // since an axle of the train last slid
+  std::array<double, kMaxBogies> since_bogie_slide_s_{};  // since an axle of this bogie did
   struct UnconfirmedSlip {
     double below_s = 0;     // below the reference this long without a break
     double slipping_s = 0;  // below the reference with no WSP flag, summed ...
