@@ -59,6 +59,8 @@ RunResult run_lockstep(const Scenario& scenario, control::Mode mode, const confi
   result.metrics = metrics.result(train);
   result.faults_raised = bus.faults_seen();
   result.bogies_failed = bus.bogies_failed_seen();
+  result.bogies_faulty = train.faulty_bogies();
+  result.ed_cars_tripped = train.tripped_ed_cars();
   result.holding_brake = bus.holding_seen();
   result.holding_at_end = bus.holding_now();
   result.rollback = bus.rollback_seen();

@@ -101,6 +101,22 @@ void TrainModel::start_faults() noexcept {
     if (true_.cars[c].motor && due(true_.cars[c].ed_trip_at_s)) ed_tripped_[c] = true;
 }
 
+std::uint16_t TrainModel::faulty_bogies() const noexcept {
+  std::uint16_t bits = 0;
+  for (std::size_t b = 0; b < train_.bogie_count(); ++b) {
+    const auto& bogie = true_.bogies[b];
+    if (!std::isnan(bogie.pressure_stuck_pa) || bogie.cut_out_at_s <= time_) bits |= static_cast<std::uint16_t>(1u << b);
+  }
+  return bits;
+}
+
+std::uint16_t TrainModel::tripped_ed_cars() const noexcept {
+  std::uint16_t bits = 0;
+  for (std::size_t c = 0; c < train_.car_count; ++c)
+    if (ed_tripped_[c]) bits |= static_cast<std::uint16_t>(1u << c);
+  return bits;
+}
+
 // What a bogie's pressure transducer reads, as its bogie unit's loop and its
 // BogieFeedback both see it.
 double TrainModel::transducer_pa(std::size_t bogie, double pressure_pa) noexcept {

@@ -97,6 +97,8 @@ class PlantRun {
         result_.metrics = metrics_.result(model_);
         result_.faults_raised = bus_.faults_seen();
         result_.bogies_failed = bus_.bogies_failed_seen();
+        result_.bogies_faulty = model_.faulty_bogies();
+        result_.ed_cars_tripped = model_.tripped_ed_cars();
         result_.holding_brake = bus_.holding_seen();
         result_.holding_at_end = bus_.holding_now();
         result_.rollback = bus_.rollback_seen();

@@ -78,6 +78,8 @@ nlohmann::json run_json(const std::string& scenario, const std::string& mode, co
   for (const auto& bit : proto::kFaultBitNames)
     if (run.faults_raised & (1u << bit.value)) faults.push_back(bit.name);
   j["failed_bogies"] = run.bogies_failed;
+  j["faulty_bogies"] = run.bogies_faulty;
+  j["tripped_ed_cars"] = run.ed_cars_tripped;
   j["holding_brake"] = run.holding_brake;
   j["holding_at_end"] = run.holding_at_end;
   j["rollback"] = run.rollback;

@@ -294,6 +294,7 @@ TEST(Adaptive, WhenATractionUnitTripsTheCorrectionTakesNoForceAway) {
     s.seed = seed;
     const auto a = bpl::run_lockstep(s, bc::Mode::adaptive, brake::config::GatewayConfig{}, true);
     ASSERT_TRUE(a.metrics.stopped) << seed;
+    EXPECT_EQ(a.ed_cars_tripped, 1u) << seed;  // the model names the unit it tripped
     double before = 0, most_taken_after = -1;  // force taken away, m/s^2
     for (const auto& p : a.trace) {
       if (p.time_s < 10) before = p.beta_hat_final;

@@ -153,6 +153,8 @@ TEST(Supervision, ACutOutBogieAndALeakingCylinderAreFailedAndTheOthersTakeOver) 
       EXPECT_TRUE(r.faults_raised & bp::fault_bogie_fault) << fault;
       const unsigned bogie = std::string(fault).rfind("cut_out", 0) == 0 ? 1 : 2;
       EXPECT_EQ(r.bogies_failed, 1u << bogie) << fault;
+      // The model names the cut-out bogie as faulty, a leak it does not count.
+      EXPECT_EQ(r.bogies_faulty, bogie == 1 ? 1u << bogie : 0u) << fault;
       EXPECT_NEAR(r.metrics.stop_distance_m, unfaulted, 0.05 * unfaulted) << fault << " mode " << int(mode);
     }
   }

@@ -21,6 +21,9 @@ struct RunResult {
   // gateway failed (GatewaySupervision), or-ed over the run, as the bus carried them.
   std::uint16_t faults_raised = 0;
   std::uint16_t bogies_failed = 0;
+  // What the train model made faulty by the end (TrainModel::faulty_bogies, tripped_ed_cars).
+  std::uint16_t bogies_faulty = 0;
+  std::uint16_t ed_cars_tripped = 0;
   bool holding_brake = false;      // applied at some time
   bool holding_at_end = false;     // still applied when the run ended
   bool rollback = false;           // reported at some time

@@ -86,6 +86,11 @@ class TrainModel {
   // The pad friction of a bogie now: the scenario's law times the bogie's own factor.
   double friction(std::size_t bogie) const noexcept;
   const TrueTrain& true_train() const noexcept { return true_; }
+  // The bogies this train has made faulty by now (a transducer stuck, a cut-out
+  // begun) and the motor cars whose traction unit has tripped, one bit each:
+  // what the gateway's supervision is to find.
+  std::uint16_t faulty_bogies() const noexcept;
+  std::uint16_t tripped_ed_cars() const noexcept;
   // What the command asks for now, from the true speed and time: the metric's target.
   double target_decel_mps2() const noexcept { return target_decel_; }
 
