@@ -19,7 +19,7 @@ std::vector<RunResult> run_campaign(const Campaign& campaign, const config::Gate
 std::vector<Metrics> metrics_of(const std::vector<RunResult>& results);
 
 void print_campaign_summary(std::ostream& out, const Campaign& campaign, const std::vector<ModeSummary>& summary);
-// Its metrics, the faults the gateway raised and the bogies it failed, its parameters.
+// Its metrics, what the gateway raised and failed, what the model made faulty (run_json), its parameters.
 nlohmann::json campaign_run_json(const Campaign& campaign, std::size_t run, const RunResult& result);
 // One scenario file per mode and metric, the run of its worst value: DIR/CAMPAIGN-MODE-METRIC.toml. Returns the files.
 std::vector<std::filesystem::path> write_worst_cases(const std::filesystem::path& dir, const Campaign& campaign,
