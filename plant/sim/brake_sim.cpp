@@ -126,7 +126,7 @@ int run_campaign(const std::string& name_or_file, const std::string& config_file
                 campaign.name.c_str(), campaign.bases.size(), campaign.combinations(), campaign.draws,
                 campaign.seeds.size(), campaign.modes.size(), results.size(), wall, jobs,
                 static_cast<double>(results.size()) / wall);
-    bpl::print_campaign_summary(std::cout, campaign, summary);
+    bpl::print_campaign_summary(std::cout, campaign, summary, bpl::tally_supervision(campaign, results));
   }
   if (!plot.empty()) {
     std::ofstream(plot) << bpl::heat_map_svg("campaign " + campaign.name,

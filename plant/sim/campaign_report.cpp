@@ -1,5 +1,7 @@
 #include "campaign_report.hpp"
 
+#include <algorithm>
+#include <bit>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -38,7 +40,23 @@ std::vector<Metrics> metrics_of(const std::vector<RunResult>& results) {
   return metrics;
 }
 
-void print_campaign_summary(std::ostream& out, const Campaign& c, const std::vector<ModeSummary>& summary) {
+std::vector<SupervisionTally> tally_supervision(const Campaign& campaign, const std::vector<RunResult>& results) {
+  std::vector<SupervisionTally> tallies;
+  for (const auto mode : campaign.modes) tallies.push_back({.mode = mode});
+  for (std::size_t i = 0; i < results.size() && i < campaign.runs(); ++i) {
+    const auto mode = campaign.run(i).mode;
+    auto t = std::find_if(tallies.begin(), tallies.end(), [&](const auto& x) { return x.mode == mode; });
+    if (t == tallies.end()) continue;
+    const auto& r = results[i];
+    t->faulty += std::popcount(r.bogies_faulty);
+    t->found += std::popcount(static_cast<std::uint16_t>(r.bogies_faulty & r.bogies_failed));
+    t->failed_not_faulty += std::popcount(static_cast<std::uint16_t>(r.bogies_failed & ~r.bogies_faulty));
+  }
+  return tallies;
+}
+
+void print_campaign_summary(std::ostream& out, const Campaign& c, const std::vector<ModeSummary>& summary,
+                            const std::vector<SupervisionTally>& supervision) {
   char line[512];
   std::snprintf(line, sizeof line, "%-36s", "metric: p50 / p95 / p99 of |x|, worst");
   out << line;
@@ -63,6 +81,18 @@ void print_campaign_summary(std::ostream& out, const Campaign& c, const std::vec
   out << line;
   for (const auto& s : summary) {
     std::snprintf(line, sizeof line, " | %8zu %8zu %21s", s.runs, s.not_stopped, "");
+    out << line;
+  }
+  std::snprintf(line, sizeof line, "\n%-36s", "faulty bogies, of them failed");
+  out << line;
+  for (const auto& t : supervision) {
+    std::snprintf(line, sizeof line, " | %8u %8u %21s", t.faulty, t.found, "");
+    out << line;
+  }
+  std::snprintf(line, sizeof line, "\n%-36s", "bogies failed, not faulty");
+  out << line;
+  for (const auto& t : supervision) {
+    std::snprintf(line, sizeof line, " | %8u %30s", t.failed_not_faulty, "");
     out << line;
   }
   out << "\n\nworst cases:\n";

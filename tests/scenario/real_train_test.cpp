@@ -94,6 +94,25 @@ TEST(Metrics, AfterTheBuildUpCountsTheDecelModesSwitchOnAndContainsTheWindowFrom
   EXPECT_LT(std::abs(ato.max_inst_decel_diff_jerk_limited), std::abs(ato.max_inst_decel_diff_after_buildup));
 }
 
+// The summary counts, per mode, the bogies the model made faulty, how many
+// of them the gateway failed, and the bogies it failed that were not faulty.
+TEST(Campaign, TheSummaryTalliesWhatSupervisionFoundOfTheFaultsTheModelMade) {
+  const auto c = bpl::parse_campaign(R"(name = "cut-out"
+scenarios = ["table2-full-service-pneumatic"]
+modes = ["nominal", "decel"]
+[grid]
+"actual.cut_out_at_s" = [{ 2 = 0 }, { 2 = 1000 }]
+)",
+                                     BRAKE_SOURCE_DIR "/plant/campaigns/cut-out.toml", kScenarios, {});
+  const auto tallies = bpl::tally_supervision(c, bpl::run_campaign(c, {}, 2));
+  ASSERT_EQ(tallies.size(), 2u);
+  for (const auto& t : tallies) {
+    EXPECT_EQ(t.faulty, 1u);  // the cut-out from the start; the one due at 1,000 s never begins
+    EXPECT_EQ(t.found, 1u);
+    EXPECT_EQ(t.failed_not_faulty, 0u);
+  }
+}
+
 TEST(Campaign, EachRunIsItsScenarioRunAloneWhateverTheThreads) {
   const auto c = bpl::parse_campaign(R"(name = "small"
 scenarios = ["friction-0.5"]
