@@ -56,6 +56,11 @@ RunResult run_lockstep(const Scenario& scenario, control::Mode mode, const confi
     train.step(targets);
     metrics.sample(train);
   }
+  record_outcome(result, metrics, bus, train);
+  return result;
+}
+
+void record_outcome(RunResult& result, const MetricsRecorder& metrics, const TrainBus& bus, const TrainModel& train) {
   result.metrics = metrics.result(train);
   result.faults_raised = bus.faults_seen();
   result.bogies_failed = bus.bogies_failed_seen();
@@ -64,7 +69,6 @@ RunResult run_lockstep(const Scenario& scenario, control::Mode mode, const confi
   result.holding_brake = bus.holding_seen();
   result.holding_at_end = bus.holding_now();
   result.rollback = bus.rollback_seen();
-  return result;
 }
 
 }  // namespace brake::plant

@@ -94,14 +94,7 @@ class PlantRun {
         result_.trace.push_back({model_.time_s(), model_.speed_mps(), model_.decel_mps2(), model_.target_decel_mps2(),
                                  g.beta_hat, g.beta_hat_final});
       if (model_.finished() || model_.time_s() >= scenario_.time_limit_s) {
-        result_.metrics = metrics_.result(model_);
-        result_.faults_raised = bus_.faults_seen();
-        result_.bogies_failed = bus_.bogies_failed_seen();
-        result_.bogies_faulty = model_.faulty_bogies();
-        result_.ed_cars_tripped = model_.tripped_ed_cars();
-        result_.holding_brake = bus_.holding_seen();
-        result_.holding_at_end = bus_.holding_now();
-        result_.rollback = bus_.rollback_seen();
+        bpl::record_outcome(result_, metrics_, bus_, model_);
         timer_.stop();
         done_();
         return;

@@ -30,6 +30,11 @@ struct RunResult {
   std::vector<TracePoint> trace;  // one point per control period when asked for
 };
 
+class TrainBus;
+class TrainModel;
+// A finished run's outcome, from what the bus carried and the train it ran: every field but the trace.
+void record_outcome(RunResult& result, const MetricsRecorder& metrics, const TrainBus& bus, const TrainModel& train);
+
 // The scenario on its own train (train.config) when it names one, else on `config`'s.
 RunResult run_lockstep(const Scenario& scenario, control::Mode mode, const config::GatewayConfig& config,
                        bool keep_trace = false);
