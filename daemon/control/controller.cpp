@@ -608,12 +608,8 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   wheels_.correct(std::span(train_axles.data(), train_axle_count), std::span(present.data(), train_axle_count),
                   rolling);
   std::size_t n_axles = 0;
-  bool sliding = false;
-  for (std::size_t a = 0; a < train_axle_count; ++a) {
-    if (!present[a]) continue;
-    axles[n_axles++] = train_axles[a];
-    sliding = sliding || train_axles[a].sliding;
-  }
+  for (std::size_t a = 0; a < train_axle_count; ++a)
+    if (present[a]) axles[n_axles++] = train_axles[a];
   const bool speed_ok = reference_.update(std::span(axles.data(), n_axles), dt_) && !s.faults.speed_stale;
   const double speed = reference_.speed_mps();
   // The EBCU judges the sliding degree of every axle itself (paper 4.2), not
@@ -634,6 +630,7 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   // the reference's rate limits clip it unevenly; the mean of n has 1/sqrt(n) of it.
   double rolling_sum_mps = 0;
   std::size_t rolling_axles = 0;
+  bool sliding = false;  // an axle flagged, or judged sliding, this period
   std::bitset<kMaxBogies> bogie_sliding;
   for (std::size_t a = 0; a < train_axle_count; ++a) {
     if (!present[a]) continue;
