@@ -26,6 +26,7 @@ Controller::Controller(const Config& config)
       holding_(config.holding, config.control.period_s),
       speed_noise_(config.control.period_s, kSpeedNoiseMemoryS),
       cylinder_lead_s_(config.supervision.cylinder_dead_time_s + config.supervision.cylinder_tau_s),
+      refill_s_(config.supervision.cylinder_dead_time_s + 3 * config.supervision.cylinder_tau_s),
       ed_lag_gain_(1 - std::exp(-config.control.period_s / config.control.adaptive_ed_lag_s)),
       adaptive_(GainDisturbanceConfig{.lambda_per_s = config.control.adaptive_lambda_per_s}, config.control.period_s),
       adaptive_past_{AdaptivePast{adaptive_, 0}, AdaptivePast{adaptive_, 0}, AdaptivePast{adaptive_, 0},
@@ -733,10 +734,14 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
     // delivers less (a leak, the hold band) shows in k rather than hiding in u.
     // A failed bogie gives no more than it measures (cut out: nothing, as the
     // redistribution counts it) nor than was sent (a transducer stuck high).
+    // Nor does a bogie whose WSP has dumped, until it has refilled (dead time
+    // and three lags): the model does not know of the dump, and the refill
+    // would read as a weak train.
     double ep_expected = 0;
     for (std::size_t b = 0; b < t.bogie_count(); ++b) {
       double pressure = bogie_supervision_.expected_pa(b);
-      if (bogie_supervision_.failed()[b]) pressure = std::min(pressure, finite_or(in.bogies[b].cylinder_pressure_pa, 0.0));
+      if (bogie_supervision_.failed()[b] || since_bogie_slide_s_[b] < refill_s_)
+        pressure = std::min(pressure, finite_or(in.bogies[b].cylinder_pressure_pa, 0.0));
       ep_expected += bogie_force_n(t.brake, bogie_friction(b), pressure);
     }
     const double u = (ep_expected + ed_expected) / m.equivalent_total_kg;

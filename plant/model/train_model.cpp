@@ -18,7 +18,13 @@ constexpr double kPressureNoisePa = 1.5e3;    // 0.15 % of a 1 MPa transducer
 constexpr double kLoadNoisePa = 2e3;
 constexpr double kEdNoiseN = 300;
 constexpr double kEdTauS = 0.15;              // traction unit's force response
-// Wheel-slide protection: dump when an axle is this much slower than the fastest one.
+// Wheel-slide protection: dump when an axle is this much slower than the
+// reference speed, as a WSP unit does: the fastest axle, but falling no faster
+// than a train can brake (emergency on strong pads up a steep gradient stays
+// below 2.5 m/s^2; a sliding axle falls faster). With every axle braked alike
+// (an all-motor train on poor rail) all slide at once, and the fastest of
+// them is no train's speed.
+constexpr double kWspReferenceDecelMps2 = 2.5;
 constexpr double kWspDumpSlipMps = 0.5;
 constexpr double kWspDumpSlipRatio = 0.04;
 constexpr double kWspReleaseSlipMps = 0.15;
@@ -156,6 +162,7 @@ void TrainModel::step(const Targets& targets) noexcept {
 
   double fastest = 0;
   for (std::size_t a = 0; a < train_.bogie_count() * kAxlesPerBogie; ++a) fastest = std::max(fastest, axles_[a].speed_mps);
+  wsp_reference_mps_ = std::max(fastest, wsp_reference_mps_ - kWspReferenceDecelMps2 * dt);
 
   double braking_force = 0;
   const double law = scenario_.friction_preset ? 0.0 : friction_law();
@@ -189,8 +196,8 @@ void TrainModel::step(const Targets& targets) noexcept {
       if (pulse_sensors_) tachos_[b * kAxlesPerBogie + k].advance(axle.speed_mps * dt, time_ + dt, dt);
 
       // WSP: dump on slip, reapply when the axle has recovered.
-      const double slip = fastest - axle.speed_mps;
-      if (!axle.wsp_dumping && slip > kWspDumpSlipMps + kWspDumpSlipRatio * fastest) {
+      const double slip = wsp_reference_mps_ - axle.speed_mps;
+      if (!axle.wsp_dumping && slip > kWspDumpSlipMps + kWspDumpSlipRatio * wsp_reference_mps_) {
         axle.wsp_dumping = true;
         ++wsp_dumps_;
       } else if (axle.wsp_dumping && slip < kWspReleaseSlipMps) {
@@ -227,8 +234,10 @@ void TrainModel::step(const Targets& targets) noexcept {
   if (time_ >= next_fault_s_) start_faults();
   target_decel_ = demand_released() ? 0.0 : demanded_decel_mps2(scenario_, train_, time_, speed_);
   // A stopped train does not roll: the axles stop with it.
-  if (speed_ == 0)
+  if (speed_ == 0) {
     for (auto& a : axles_) a.speed_mps = 0, a.sliding = false, a.wsp_dumping = false;
+    wsp_reference_mps_ = 0;
+  }
   any_sliding_ = false;
   for (std::size_t a = 0; a < train_.bogie_count() * kAxlesPerBogie; ++a)
     any_sliding_ = any_sliding_ || axles_[a].wsp_dumping || axles_[a].sliding;

@@ -136,6 +136,35 @@ TEST(BrakeCylinder, WheelSlideProtectionDumps) {
   EXPECT_LT(cylinder.pressure_pa(), 10e3);
 }
 
+// Every bogie braked alike on rail that cannot carry it: every axle slides
+// at once. The WSP's reference is the fastest axle but falls no faster than
+// a train brakes, so it sees that slide too, dumps every bogie, and no wheel
+// locks (against the fastest axle, sliding with the rest, none was seen).
+TEST(TrainModel, WheelSlideProtectionSeesEveryAxleSlidingAtOnce) {
+  const auto config = bc::paper_test_train();
+  bpl::TrainModel train(config.train,
+                        bpl::parse_scenario("name = \"t\"\n[train]\nload = \"AW3\"\ninitial_speed_kmh = 80\n"
+                                            "[adhesion]\nmu = 0.04\n[command]\nmode = \"service\"\nlevel = 100\n",
+                                            "test.toml"));
+  bpl::Targets targets;
+  targets.fresh = true;
+  targets.pressure_pa.fill(400e3);
+  std::array<bool, bpl::kMaxBogies> dumped{};
+  double slowest_over_train = 1;
+  for (int k = 0; k < 6000; ++k) {
+    train.step(targets);
+    for (std::size_t b = 0; b < config.train.bogie_count(); ++b)
+      for (std::size_t a = 0; a < bpl::kAxlesPerBogie; ++a) {
+        const auto& bogie = train.bogie_readings()[b];
+        dumped[b] = dumped[b] || bogie.sliding[a];
+        if (k > 2000) slowest_over_train = std::min(slowest_over_train, bogie.axle_speed_mps[a] / train.speed_mps());
+      }
+  }
+  for (std::size_t b = 0; b < config.train.bogie_count(); ++b) EXPECT_TRUE(dumped[b]) << b;
+  EXPECT_GT(train.wsp_dumps(), 2 * config.train.bogie_count());
+  EXPECT_GT(slowest_over_train, 0.5);
+}
+
 TEST(Scenario, ErrorsNameFileLineAndKey) {
   auto error_of = [](const std::string& text) {
     try {

@@ -153,6 +153,7 @@ class Controller {
   static constexpr double kSpeedNoiseMemoryS = 1.0;
   SpeedNoise speed_noise_;
   double cylinder_lead_s_;   // how long what is sent takes to act: the cylinders' dead time and lag
+  double refill_s_;          // from a bogie's last slide until its cylinders have refilled after the dump
   double ed_lag_gain_;       // a traction unit's response per period (adaptive_ed_lag_s)
   double since_initiation_s_ = 0;
   bool estimating_ = false;

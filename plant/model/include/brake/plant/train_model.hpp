@@ -138,6 +138,7 @@ class TrainModel {
   double time_ = 0, speed_ = 0, position_ = 0, decel_ = 0;
   double target_decel_ = 0;  // demanded_decel_mps2() at time_ and speed_, once per step
   bool any_sliding_ = false;
+  double wsp_reference_mps_ = 0;  // the WSP units' train speed: the fastest axle, falling no faster than a train brakes
   bool on_backup_ = false;  // what bogie_readings_ say of backup
   std::uint32_t wsp_dumps_ = 0;
 };
