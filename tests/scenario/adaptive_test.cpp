@@ -10,6 +10,7 @@
 #include <string_view>
 #include <utility>
 
+#include "brake/config/gateway_config.hpp"
 #include "brake/plant/lockstep.hpp"
 #include "campaign_report.hpp"
 #include "matrix.hpp"
@@ -159,6 +160,37 @@ TEST(Adaptive, OnRailOfAnyPoorAdhesionItStopsAsNominalDoesAndWearsTheValvesLess)
               worst, adaptive_valves, nominal_valves);
   EXPECT_LE(worst, 1.04);
   EXPECT_LT(adaptive_valves, nominal_valves);
+}
+
+// The 8-car all-motor train on rail at 0.07, 20 per mille down: every axle
+// slides alike all through the stop, and each slide is flagged only once the
+// axles have crept away together, the reference speed with them. That creep
+// reads as a train braking too hard. Near the stop it took the correction to
+// 1 m/s^2 less force, the slide's flag held it there, and the train gathered
+// speed downhill for 4 s (seeds 1-3: -0.15 m/s^2). At every slide, not only
+// the first, the correction goes back to no less force than before the creep:
+// what the creep still takes away before the flag (up to 0.68 m/s^2 for a
+// moment) no longer stays, and the train brakes at 0.12 m/s^2 or more
+// (nominal: 0.10), its stop 4-5 % beyond nominal's (it was 6 %).
+TEST(Adaptive, OnAnEightCarTrainThatSlidesAllTheStopTheBrakeIsNeverTakenAway) {
+  const auto eight = brake::config::load_gateway_config(BRAKE_SOURCE_DIR "/plant/trains/eight-car-all-motor.toml");
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    auto s = bpl::parse_scenario("name = \"poor-rail-downhill\"\n[train]\nload = \"AW3\"\ninitial_speed_kmh = 140\n"
+                                 "ed_enabled = true\n[adhesion]\nmu = 0.07\n[friction]\nconstant = 0.35\n"
+                                 "[track]\ngradient_per_mille = -20\n[command]\nmode = \"service\"\nlevel = 100\n",
+                                 "poor-rail-downhill.toml");
+    s.seed = seed;
+    const auto a = bpl::run_lockstep(s, bc::Mode::adaptive, eight, true);
+    const auto n = bpl::run_lockstep(s, bc::Mode::nominal, eight).metrics;
+    ASSERT_TRUE(a.metrics.stopped) << seed;
+    double least_decel = 1;
+    for (const auto& p : a.trace)
+      if (p.time_s > 5 && p.speed_mps > 0.3) least_decel = std::min(least_decel, p.decel_mps2);
+    std::printf("seed %u: least deceleration %.3f m/s^2; stop %.0f m, nominal's %.0f m\n", seed, least_decel,
+                a.metrics.stop_distance_m, n.stop_distance_m);
+    EXPECT_GT(least_decel, 0.05) << seed;
+    EXPECT_LT(a.metrics.stop_distance_m, 1.06 * n.stop_distance_m) << seed;
+  }
 }
 
 // The fleet without its faults (plant/campaigns/fleet-healthy.toml): 1,000
