@@ -171,7 +171,7 @@ TEST(Adaptive, OnRailOfAnyPoorAdhesionItStopsAsNominalDoesAndWearsTheValvesLess)
 // the first, the correction goes back to no less force than before the creep:
 // what the creep still takes away before the flag (up to 0.68 m/s^2 for a
 // moment) no longer stays, and the train brakes at 0.12 m/s^2 or more
-// (nominal: 0.10), its stop 4-5 % beyond nominal's (it was 6 %).
+// (nominal: 0.10), its stop 4.5-5.1 % beyond nominal's (it was 5.3-5.9 %).
 TEST(Adaptive, OnAnEightCarTrainThatSlidesAllTheStopTheBrakeIsNeverTakenAway) {
   const auto eight = brake::config::load_gateway_config(BRAKE_SOURCE_DIR "/plant/trains/eight-car-all-motor.toml");
   for (unsigned seed = 1; seed <= 3; ++seed) {

@@ -139,7 +139,8 @@ TEST(BrakeCylinder, WheelSlideProtectionDumps) {
 // Every bogie braked alike on rail that cannot carry it: every axle slides
 // at once. The WSP's reference is the fastest axle but falls no faster than
 // a train brakes, so it sees that slide too, dumps every bogie, and no wheel
-// locks (against the fastest axle, sliding with the rest, none was seen).
+// locks (judged against the fastest axle, which slid with the rest, an axle
+// fell to 0.31 of the train's speed).
 TEST(TrainModel, WheelSlideProtectionSeesEveryAxleSlidingAtOnce) {
   const auto config = bc::paper_test_train();
   bpl::TrainModel train(config.train,
