@@ -336,7 +336,13 @@ void Controller::supervise(const Inputs& in, bool braking, bool watched, double 
     backup[b] = bogie.backup_active && bogie.speed_valid;
   }
   bogie_supervision_.update(braking, t.bogie_count(), out_.target_pressure_pa, measured, have, wsp, backup);
-  load_plausibility_.update(watched && config_.control.mode != Mode::nominal && braking_time_s_ >= config_.control.delay_s,
+  // The loop's force is no measure of the mass while the train falls short
+  // of its target on rail that has slid in this application: it asks for
+  // more in vain. (Short with no slide, the reading may well be what is wrong.)
+  const bool short_on_poor_rail = since_slide_s_ < since_initiation_s_ &&
+                                  reference_.decel_mps2() < target_decel_ - config_.supervision.decel_margin_mps2;
+  load_plausibility_.update(watched && !short_on_poor_rail && config_.control.mode != Mode::nominal &&
+                                braking_time_s_ >= config_.control.delay_s,
                             !braking || reference_.speed_mps() < 0.1, load_ratio);
   faults.decel_shortfall = decel_supervision_.shortfall();
   faults.decel_excess = decel_supervision_.excess();

@@ -12,6 +12,7 @@
 
 #include "brake/config/gateway_config.hpp"
 #include "brake/plant/lockstep.hpp"
+#include "brake/proto/catalogue.hpp"
 #include "campaign_report.hpp"
 #include "matrix.hpp"
 #include "paper_figures.hpp"
@@ -172,6 +173,10 @@ TEST(Adaptive, OnRailOfAnyPoorAdhesionItStopsAsNominalDoesAndWearsTheValvesLess)
 // what the creep still takes away before the flag (up to 0.68 m/s^2 for a
 // moment) no longer stays, and the train brakes at 0.12 m/s^2 or more
 // (nominal: 0.10), its stop 4.5-5.1 % beyond nominal's (it was 5.3-5.9 %).
+// The load reading is right and the pads are the model's: short of its target
+// on rail that slides, the loop asks for more force in vain, which is no
+// measure of the mass (load_implausible was raised in every run, in decel on
+// two seeds of three).
 TEST(Adaptive, OnAnEightCarTrainThatSlidesAllTheStopTheBrakeIsNeverTakenAway) {
   const auto eight = brake::config::load_gateway_config(BRAKE_SOURCE_DIR "/plant/trains/eight-car-all-motor.toml");
   for (unsigned seed = 1; seed <= 3; ++seed) {
@@ -190,6 +195,9 @@ TEST(Adaptive, OnAnEightCarTrainThatSlidesAllTheStopTheBrakeIsNeverTakenAway) {
                 a.metrics.stop_distance_m, n.stop_distance_m);
     EXPECT_GT(least_decel, 0.05) << seed;
     EXPECT_LT(a.metrics.stop_distance_m, 1.06 * n.stop_distance_m) << seed;
+    EXPECT_FALSE(a.faults_raised & brake::proto::fault_load_implausible) << seed;
+    const auto d = bpl::run_lockstep(s, bc::Mode::decel, eight);
+    EXPECT_FALSE(d.faults_raised & brake::proto::fault_load_implausible) << seed;
   }
 }
 
