@@ -283,11 +283,11 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
   // the rail carries the brake again, and that bound falls as the other rises.
   // Each slide sets that bound again (within the other), as each has its creep.
   if (sliding) {
-    if (!adaptive_slid_) adaptive_recovery_mps3_ = k.adaptive_slide_recovery_mps3;
-    else if (slide_starts) adaptive_recovery_mps3_ *= 0.5;
-    if (!adaptive_slid_ || slide_starts)
+    if (!adaptive_slid_ || slide_starts) {
+      adaptive_recovery_mps3_ = adaptive_slid_ ? 0.5 * adaptive_recovery_mps3_ : k.adaptive_slide_recovery_mps3;
       adaptive_slide_floor_ =
           std::max(adaptive_slide_floor_, std::min(adaptive_past_.front().correction_mps2, adaptive_slide_cap_));
+    }
     adaptive_slid_ = true;
     raw = std::max(adaptive_final_, adaptive_slide_floor_);
     adaptive_slide_cap_ = std::min(adaptive_slide_cap_, raw);
