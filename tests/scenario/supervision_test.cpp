@@ -198,6 +198,21 @@ TEST(HoldingBrake, TractionThatCarriesTheTrainReleasesItAndItDepartsWithoutRolli
   EXPECT_FALSE(r.rollback);
 }
 
+TEST(HoldingBrake, WithPhonicWheelsThatGoBlindAt2KmhItComesOnAtTheStopNotBefore) {
+  // 90 teeth read 0 below 2 km/h; at a quarter of full service (0.29 m/s^2)
+  // the train rolls on for 2 s. Taken as standing there, the holding pressure
+  // (70 % of full service) stopped it at 0.34 m/s^2 over its target.
+  const auto s = bpl::parse_scenario("name = \"low-level-stop\"\n[train]\nload = \"AW2\"\ninitial_speed_kmh = 40\n"
+                                     "[command]\nmode = \"service\"\nlevel = 25\n[actual]\ntacho_pulses_per_rev = 90\n",
+                                     "low-level-stop.toml");
+  for (auto mode : {bc::Mode::decel, bc::Mode::adaptive}) {
+    const auto r = run(s, mode);
+    ASSERT_TRUE(r.metrics.stopped);
+    EXPECT_TRUE(r.holding_at_end);
+    EXPECT_LT(std::abs(r.metrics.max_inst_decel_diff_after_buildup), 0.06) << bc::mode_name(mode);
+  }
+}
+
 TEST(HoldingBrake, AHoldTooWeakForTheGradientRollsBackIsReportedAndBrakedAtFullService) {
   // A holding pressure of 5 % of full service cannot hold 0.34 m/s^2 of gravity.
   brake::config::GatewayConfig weak;

@@ -57,6 +57,40 @@ TEST(ReferenceSpeed, NoReadingHoldsTheReference) {
   EXPECT_EQ(ref.speed_mps(), 12.0);
 }
 
+// A phonic wheel reads 0 once no tooth passes within its timeout: 90 teeth,
+// 50 ms, below 0.58 m/s. The train braking at 0.25 m/s^2 rolls on for 2.3 s;
+// the reference falls with it, not at its limit in 0.3 s (the holding brake
+// came on at 2 km/h then, and stopped a train at a low level with a jolt).
+TEST(ReferenceSpeed, BelowItsSensorsResolutionItFallsWithTheTrainToRest) {
+  ReferenceSpeed ref(2.0, 1.5, 0.3);
+  double v = 3.0;
+  for (; v > 0.58; v -= 0.25 * 0.01) {
+    const AxleReading rolling[] = {{v, false}, {v, false}};
+    ref.update(rolling, 0.01);
+  }
+  ASSERT_NEAR(ref.decel_mps2(), 0.25, 0.01);
+  const AxleReading blind[] = {{0.0, false}, {0.0, false}};
+  int moving = 0;
+  for (int k = 0; k < 400; ++k) {
+    ref.update(blind, 0.01);
+    EXPECT_FALSE(ref.tracking() && ref.speed_mps() > 0) << k;  // reckoned, nothing to learn from
+    moving += ref.speed_mps() > 0;
+  }
+  EXPECT_NEAR(moving * 0.01, 0.58 / 0.25, 0.05);
+  EXPECT_EQ(ref.speed_mps(), 0.0);
+  EXPECT_TRUE(ref.tracking());  // at rest the reading is the train's speed again
+  // A train not seen to decelerate (creeping at 0.5 m/s) is taken to rest at 0.1 m/s^2.
+  ReferenceSpeed creeping(2.0, 1.5, 0.3);
+  const AxleReading slow[] = {{0.5, false}};
+  for (int k = 0; k < 300; ++k) creeping.update(slow, 0.01);
+  moving = 0;
+  for (int k = 0; k < 1000; ++k) {
+    creeping.update(blind, 0.01);
+    moving += creeping.speed_mps() > 0;
+  }
+  EXPECT_NEAR(moving * 0.01, 0.5 / ReferenceSpeed::kBlindDecelMps2, 0.05);
+}
+
 // What the adaptive mode may learn from: the reference is a rolling axle's
 // speed within a phonic wheel's jitter; carried on through a slide of every
 // axle, or catching up after it at its acceleration limit, it is not.

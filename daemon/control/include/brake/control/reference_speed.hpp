@@ -28,6 +28,9 @@ class ReferenceSpeed {
   // the reference catching up after one) further than a phonic wheel's
   // jitter moves the fastest axle in a period (some 5 cm/s on a fleet train).
   static constexpr double kTrackingToleranceMps = 0.1;
+  // Below its sensors' resolution the reference falls at least this fast, so
+  // that a train that was not seen to decelerate is not held moving for long.
+  static constexpr double kBlindDecelMps2 = 0.1;
   bool tracking() const noexcept { return tracking_; }
 
  private:
