@@ -30,7 +30,8 @@ Controller::Controller(const Config& config)
       ed_lag_gain_(1 - std::exp(-config.control.period_s / config.control.adaptive_ed_lag_s)),
       adaptive_(GainDisturbanceConfig{.lambda_per_s = config.control.adaptive_lambda_per_s}, config.control.period_s),
       adaptive_past_{AdaptivePast{adaptive_, 0}, AdaptivePast{adaptive_, 0}, AdaptivePast{adaptive_, 0},
-                     AdaptivePast{adaptive_, 0}} {
+                     AdaptivePast{adaptive_, 0}},
+      mass_estimator_(adaptive_) {
   const auto errors = validate(config);
   if (!errors.empty()) throw std::invalid_argument("invalid configuration: " + errors.front());
   since_bogie_slide_s_.fill(since_slide_s_);
@@ -182,6 +183,7 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
     adaptive_held_ = {};
     adaptive_since_less_s_ = std::numeric_limits<double>::infinity();
     adaptive_trim_ = 0;
+    adaptive_mass_ratio_ = 1;
     return 0;
   }
   if (!usable) {
@@ -229,6 +231,7 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
   const double target = adaptive_target_;
   // A gain outside [1/2, 2] is a failed sensor, not a train: the force stays within twice or half the nominal.
   const GainDisturbance now = adaptive_.bounded(0.5, 2.0, k.beta_limit_mps2);
+  adaptive_mass_ratio_ = 1 / now.gain;
   // The dead zone is on the estimate, not on the correction: the correction
   // follows the target by the held k and d (the target moves the cylinders
   // anyway). The held estimate moves when the new one asks for less force by
@@ -302,6 +305,23 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
   return adaptive_applied_;
 }
 
+double Controller::implied_mass_ratio(bool braking, bool usable, bool sliding, double nominal_decel, double ed_decel,
+                                      double span_s) noexcept {
+  if (!braking) {
+    mass_estimating_ = false;
+    return mass_ratio_ = 1;
+  }
+  if (!usable) return mass_ratio_;  // the estimate integrates across the gap
+  if (!mass_estimating_) {
+    mass_estimator_.reset(rolling_mean_speed_mps_, nominal_decel, ed_decel);
+    mass_estimating_ = true;
+    return mass_ratio_;
+  }
+  mass_estimator_.update(rolling_mean_speed_mps_, nominal_decel, ed_decel, span_s, !sliding && reference_.tracking(),
+                         speed_noise_.sd_mps());
+  return mass_ratio_ = 1 / mass_estimator_.bounded(0.5, 2.0, config_.control.beta_limit_mps2).gain;
+}
+
 // The classic alternative: PI on the deceleration error, integrating only
 // after the same delay, clamped, and never winding up into a slide.
 double Controller::pi_correction(bool braking, bool sliding, double target, double measured) noexcept {
@@ -319,7 +339,7 @@ double Controller::pi_correction(bool braking, bool sliding, double target, doub
 }
 
 // The watchers of supervision.hpp, fed with this period's inputs and last period's targets.
-void Controller::supervise(const Inputs& in, bool braking, bool watched, double load_ratio) noexcept {
+void Controller::supervise(const Inputs& in, bool braking, bool watched, double mass_ratio) noexcept {
   const auto& t = config_.train;
   auto& faults = out_.status.faults;
   decel_supervision_.update(braking, watched, target_decel_, reference_.decel_mps2());
@@ -343,13 +363,13 @@ void Controller::supervise(const Inputs& in, bool braking, bool watched, double 
                                   reference_.decel_mps2() < target_decel_ - config_.supervision.decel_margin_mps2;
   load_plausibility_.update(watched && !short_on_poor_rail && config_.control.mode != Mode::nominal &&
                                 braking_time_s_ >= config_.control.delay_s,
-                            !braking || reference_.speed_mps() < 0.1, load_ratio);
+                            !braking || reference_.speed_mps() < 0.1, mass_ratio);
   faults.decel_shortfall = decel_supervision_.shortfall();
   faults.decel_excess = decel_supervision_.excess();
   faults.load_implausible = load_plausibility_.implausible();
   faults.bogie_fault = bogie_supervision_.failed().any();
   out_.status.decel_error_mps2 = decel_supervision_.error_mps2();
-  out_.status.load_ratio = load_ratio;
+  out_.status.load_ratio = mass_ratio;
   out_.status.failed_bogies = static_cast<std::uint16_t>(bogie_supervision_.failed().to_ulong());
 }
 
@@ -702,6 +722,32 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
                        ? std::min(commanded - target_decel_, target_ramp_mps3_ * k.adaptive_ep_lead_s)
                        : 0.0;
 
+  double ed_expected = 0;
+  for (std::size_t c = 0; c < t.car_count; ++c) {
+    ed_expected_n_[c] += (out_.ed_request_n[c] - ed_expected_n_[c]) * ed_lag_gain_;
+    // A unit that reports a fault is asked for nothing, but ramps out as it
+    // does, not as asked: what it still gives is its feedback.
+    if (t.cars[c].motor && in.ed[c].valid)
+      ed_expected += in.ed[c].fault ? std::max(0.0, finite_or(in.ed[c].achieved_n, 0.0)) : ed_expected_n_[c];
+  }
+  // EP as the cylinders' model gives it from what was sent, not as measured:
+  // the estimate is made in the units of what is sent, so that a cylinder that
+  // delivers less (a leak, the hold band) shows in k rather than hiding in u.
+  // A failed bogie gives no more than it measures (cut out: nothing, as the
+  // redistribution counts it) nor than was sent (a transducer stuck high).
+  // Nor does a bogie whose WSP has dumped, until it has refilled (dead time
+  // and three lags): the model does not know of the dump, and the refill
+  // would read as a weak train.
+  double ep_expected = 0;
+  for (std::size_t b = 0; b < t.bogie_count(); ++b) {
+    double pressure = bogie_supervision_.expected_pa(b);
+    if (bogie_supervision_.failed()[b] || since_bogie_slide_s_[b] < refill_s_)
+      pressure = std::min(pressure, finite_or(in.bogies[b].cylinder_pressure_pa, 0.0));
+    ep_expected += bogie_force_n(t.brake, bogie_friction(b), pressure);
+  }
+  const double u = (ep_expected + ed_expected) / m.equivalent_total_kg;
+  const double ed_u = ed_expected / m.equivalent_total_kg;
+
   // The estimator runs whenever the train brakes (beta_hat shows in every mode);
   // the mode decides whether its output is applied.
   const bool usable = speed_ok && pressures_ok && ed_ok;
@@ -727,32 +773,7 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
                                          : commanded_decel(cmd, std::max(0.0, speed - target_decel_ * cylinder_lead_s_)) -
                                                commanded_decel(cmd, speed);
     adaptive_target_ = target_decel_ + (sliding ? std::min(0.0, anticipated) : anticipated);  // no more force into a slide
-    double ed_expected = 0;
-    for (std::size_t c = 0; c < t.car_count; ++c) {
-      ed_expected_n_[c] += (out_.ed_request_n[c] - ed_expected_n_[c]) * ed_lag_gain_;
-      // A unit that reports a fault is asked for nothing, but ramps out as it
-      // does, not as asked: what it still gives is its feedback.
-      if (t.cars[c].motor && in.ed[c].valid)
-        ed_expected += in.ed[c].fault ? std::max(0.0, finite_or(in.ed[c].achieved_n, 0.0)) : ed_expected_n_[c];
-    }
-    // EP as the cylinders' model gives it from what was sent, not as measured:
-    // the command is made in the units of what is sent, so that a cylinder that
-    // delivers less (a leak, the hold band) shows in k rather than hiding in u.
-    // A failed bogie gives no more than it measures (cut out: nothing, as the
-    // redistribution counts it) nor than was sent (a transducer stuck high).
-    // Nor does a bogie whose WSP has dumped, until it has refilled (dead time
-    // and three lags): the model does not know of the dump, and the refill
-    // would read as a weak train.
-    double ep_expected = 0;
-    for (std::size_t b = 0; b < t.bogie_count(); ++b) {
-      double pressure = bogie_supervision_.expected_pa(b);
-      if (bogie_supervision_.failed()[b] || since_bogie_slide_s_[b] < refill_s_)
-        pressure = std::min(pressure, finite_or(in.bogies[b].cylinder_pressure_pa, 0.0));
-      ep_expected += bogie_force_n(t.brake, bogie_friction(b), pressure);
-    }
-    const double u = (ep_expected + ed_expected) / m.equivalent_total_kg;
-    correction = adaptive_correction(braking && !emergency, usable, sliding, rolling_mean_speed_mps_, u,
-                                     ed_expected / m.equivalent_total_kg, span_s) +
+    correction = adaptive_correction(braking && !emergency, usable, sliding, rolling_mean_speed_mps_, u, ed_u, span_s) +
                  adaptive_target_ - target_decel_;
   }
   if (s.degraded) mode = Mode::nominal;
@@ -766,7 +787,12 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   since_initiation_s_ = braking ? since_initiation_s_ + dt_ : 0.0;
   const bool watched = braking && since_initiation_s_ >= config_.supervision.decel_from_s && speed_ok &&
                        speed >= config_.supervision.min_speed_mps && !sliding;
-  supervise(in, braking, watched, load_ratio);
+  // The load is judged by the mass the loop implies, told from a gradient
+  // (k from d): a downhill is no heavier train.
+  const double mass_ratio = k.mode == Mode::adaptive
+                                ? adaptive_mass_ratio_
+                                : implied_mass_ratio(braking && !emergency, usable, sliding, u, ed_u, span_s);
+  supervise(in, braking, watched, finite_or(mass_ratio, 1.0));
   hold(in, braking, speed, speed_ok, m);
   blend(in, braking, force, m, load_ratio, speed, speed_ok);
 

@@ -121,6 +121,30 @@ TEST(UnsafeDirection, ALowLoadReadingNoLongerCapsTheForceThatMakesUpForIt) {
   EXPECT_TRUE(n.faults_raised & bp::fault_decel_shortfall);
 }
 
+// The load is judged by the mass the loop implies, told from the gradient by
+// the gain and disturbance estimate (k from d). Judged by the loop's whole
+// force, 35 per mille downhill (0.34 m/s^2) read as a train 29 % heavier, and
+// 17.5 up hid a crush-loaded train read as empty.
+TEST(LoadPlausibility, AGradientIsNoMassAHeavyTrainIsOneOnAnyGradient) {
+  const auto scenario = [](const char* load, const char* reported, double gradient, double pressure_gain) {
+    char buf[400];
+    std::snprintf(buf, sizeof buf,
+                  "name = \"load\"\n[train]\nload = \"%s\"\nreported_load = \"%s\"\ninitial_speed_kmh = 140\n"
+                  "ed_enabled = true\n[track]\ngradient_per_mille = %.1f\n[sensors]\npressure_gain = %.2f\n"
+                  "[command]\nmode = \"service\"\n",
+                  load, reported, gradient, pressure_gain);
+    return bpl::parse_scenario(buf, "load.toml");
+  };
+  for (auto mode : {bc::Mode::decel, bc::Mode::adaptive}) {
+    const char* name = bc::mode_name(mode).data();
+    EXPECT_FALSE(run(scenario("AW2", "AW2", -35, 1.0), mode).faults_raised & bp::fault_load_implausible) << name;
+    // AW3 read as AW0 (28 % heavier), transducers 8 % high: the cylinders give 1/1.38 of the force sent for.
+    for (double gradient : {17.5, 0.0, -17.5})
+      EXPECT_TRUE(run(scenario("AW3", "AW0", gradient, 1.08), mode).faults_raised & bp::fault_load_implausible)
+          << name << " " << gradient;
+  }
+}
+
 TEST(Supervision, DecelModeRaisesNoShortfallOrExcessOnThePapersRowsNominalRaisesExcessWhereItOverBrakes) {
   for (const char* name : {"table2-full-service-pneumatic", "table2-fast-blended", "friction-0.5", "friction-speed",
                            "uphill-25", "ramp-varying", "load-aw3-reported-aw0-actual", "pressure-sensor-5pct",

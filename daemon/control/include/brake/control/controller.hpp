@@ -120,7 +120,7 @@ class Controller {
   };
   Masses masses(const Inputs& in, Faults& faults) const noexcept;
   double commanded_decel(const CommandInput& cmd, double speed) const noexcept;
-  void supervise(const Inputs& in, bool braking, bool watched, double load_ratio) noexcept;
+  void supervise(const Inputs& in, bool braking, bool watched, double mass_ratio) noexcept;
   void hold(const Inputs& in, bool braking, double speed, bool speed_ok, const Masses& m) noexcept;
   // F_B_nom from the feedback; ed_n is its ED part.
   double nominal_force(const Inputs& in, bool& pressures_ok, bool& ed_ok, double& ed_n) const noexcept;
@@ -129,6 +129,10 @@ class Controller {
   double pi_correction(bool braking, bool sliding, double target, double measured) noexcept;
   double adaptive_correction(bool braking, bool usable, bool sliding, double speed, double nominal_decel,
                              double ed_decel, double span_s) noexcept;
+  // The mass the loop implies over the reading's, in the modes other than
+  // adaptive (which has its estimate): 1/k of the gain and disturbance estimate.
+  double implied_mass_ratio(bool braking, bool usable, bool sliding, double nominal_decel, double ed_decel,
+                            double span_s) noexcept;
   void blend(const Inputs& in, bool braking, double target_force, const Masses& m, double defended_factor,
              double speed, bool speed_ok) noexcept;
   double bogie_friction(std::size_t bogie) const noexcept;
@@ -181,6 +185,7 @@ class Controller {
   double adaptive_drift_s_ = 0;      // how long the estimate has been off it by the inner band
   double adaptive_since_less_s_ = std::numeric_limits<double>::infinity();  // since it last moved to less force
   double adaptive_trim_ = 0;         // m/s^2: the integrated part of the correction
+  double adaptive_mass_ratio_ = 1;   // the mass the estimate brakes as over the reading's: 1/k, a gradient is in d
   bool adaptive_slid_ = false;       // an axle slid in this brake application
   double adaptive_slide_cap_ = 1e9;  // the correction when it first did, risen since
   bool adaptive_sliding_ = false;    // in the last period
@@ -195,6 +200,11 @@ class Controller {
   };
   std::array<AdaptivePast, 4> adaptive_past_;
   double adaptive_past_due_s_ = 0;  // when the next is taken
+  // In the other modes the same estimate, run beside the control for the
+  // load's plausibility only: the paper's beta lumps a gradient with the mass.
+  GainDisturbanceEstimator mass_estimator_;
+  bool mass_estimating_ = false;
+  double mass_ratio_ = 1;
   // What the traction units were asked for, through their response: the
   // adaptive mode's ED force, so that an error of their feedback is not one of its.
   std::array<double, kMaxCars> ed_expected_n_{};

@@ -135,7 +135,7 @@ struct SupervisionConfig {
   double bogie_time_s = 1.5;         // ... for this long has failed
   double cylinder_dead_time_s = 0.3; // how a working cylinder follows its target
   double cylinder_tau_s = 0.5;
-  double load_margin = 0.25;         // the loop needs this much more force than the load reading says ...
+  double load_margin = 0.25;         // the mass the loop implies (1/k: a gradient is no mass) is this much over the reading's ...
   double load_time_s = 3.0;          // ... for this long: the reading is implausible
   double load_limit_margin = 0.1;    // the mass the limits defend: at most AW3 plus this
 };
