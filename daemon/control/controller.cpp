@@ -722,6 +722,8 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
                        ? std::min(commanded - target_decel_, target_ramp_mps3_ * k.adaptive_ep_lead_s)
                        : 0.0;
 
+  // u of the gain and disturbance estimate (a = k u + d), in every mode: the
+  // adaptive mode's, and the others' for the load's plausibility.
   double ed_expected = 0;
   for (std::size_t c = 0; c < t.car_count; ++c) {
     ed_expected_n_[c] += (out_.ed_request_n[c] - ed_expected_n_[c]) * ed_lag_gain_;
