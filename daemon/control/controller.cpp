@@ -783,9 +783,11 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   // In emergency the correction is 0 and target_decel_ the emergency deceleration.
   const double decel = braking ? std::max(0.0, target_decel_ + correction) : 0.0;
   const double force = finite_or(m.equivalent_total_kg * decel, 0.0);
-  // The mass the loop brakes as, over the reading's: above 1 the train needs
-  // more force per m/s^2 than its load reading says (heavier, or weaker pads).
-  const double load_ratio = braking && target_decel_ > 0.3 ? decel / target_decel_ : 1.0;
+  // The force the loop asks for over what the load reading gives the target
+  // with: above 1 the train needs more (heavier, weaker pads, or downhill).
+  // The adhesion limits defend that force, gradient and all; the load itself
+  // is judged by the mass alone (below).
+  const double force_ratio = braking && target_decel_ > 0.3 ? decel / target_decel_ : 1.0;
   since_initiation_s_ = braking ? since_initiation_s_ + dt_ : 0.0;
   const bool watched = braking && since_initiation_s_ >= config_.supervision.decel_from_s && speed_ok &&
                        speed >= config_.supervision.min_speed_mps && !sliding;
@@ -796,7 +798,7 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
                                 : implied_mass_ratio(braking && !emergency, usable, sliding, u, ed_u, span_s);
   supervise(in, braking, watched, finite_or(mass_ratio, 1.0));
   hold(in, braking, speed, speed_ok, m);
-  blend(in, braking, force, m, load_ratio, speed, speed_ok);
+  blend(in, braking, force, m, force_ratio, speed, speed_ok);
 
   s.mode = mode;
   s.brake_active = braking;
