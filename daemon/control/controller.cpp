@@ -376,7 +376,8 @@ void Controller::supervise(const Inputs& in, bool braking, bool watched, double 
 // The holding brake: at standstill every bogie keeps at least its holding
 // pressure, the fraction of its full-service pressure at its load reading,
 // until traction that carries the train takes over.
-void Controller::hold(const Inputs& in, bool braking, double speed, bool speed_ok, const Masses& m) noexcept {
+void Controller::hold(const Inputs& in, bool braking, double speed, bool speed_ok, double friction_decel,
+                      const Masses& m) noexcept {
   const auto& t = config_.train;
   if (braking && speed > 1.0 && estimating_) holding_beta_ = beta_hat_;
   double tractive = 0;
@@ -385,10 +386,17 @@ void Controller::hold(const Inputs& in, bool braking, double speed, bool speed_o
   // Without a speed the train is not known to stand: it holds nothing new (a
   // hold in place stays, and its roll-back watch waits for the speed).
   if (speed_ok)
-    holding_.update(braking, speed, in.command.valid && in.command.traction_request, tractive,
-                    m.static_total_kg * std::max(0.0, holding_beta_));
+    holding_.update({.braking = braking,
+                     .speed_mps = speed,
+                     .decel_mps2 = std::max(reference_.decel_mps2(), ReferenceSpeed::kBlindDecelMps2),
+                     .friction_decel_mps2 = friction_decel,
+                     .traction_requested = in.command.valid && in.command.traction_request,
+                     .tractive_n = tractive,
+                     .needed_n = m.static_total_kg * std::max(0.0, holding_beta_)});
+  else
+    holding_.without_speed();
   hold_floor_pa_.fill(0);
-  if (holding_.holding()) {
+  if (holding_.pressure_due()) {
     const double decel = t.full_service_decel(0.0) * config_.holding.pressure_fraction;
     for (std::size_t b = 0; b < t.bogie_count(); ++b) {
       const double mass = m.static_kg[b] * (1 + t.cars[b / kBogiesPerCar].rotating_mass_factor);
@@ -797,7 +805,7 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
                                 ? adaptive_mass_ratio_
                                 : implied_mass_ratio(braking && !emergency, usable, sliding, u, ed_u, span_s);
   supervise(in, braking, watched, finite_or(mass_ratio, 1.0));
-  hold(in, braking, speed, speed_ok, m);
+  hold(in, braking, speed, speed_ok, u - ed_u, m);
   blend(in, braking, force, m, force_ratio, speed, speed_ok);
 
   s.mode = mode;

@@ -2,17 +2,24 @@
 
 namespace brake::control {
 
-void HoldingBrake::update(bool braking, double speed_mps, bool traction_requested, double tractive_n,
-                          double needed_n) noexcept {
-  if (!holding_ && braking && speed_mps < c_.speed_mps) {
+void HoldingBrake::update(const Inputs& in) noexcept {
+  if (!holding_ && in.braking && in.speed_mps < c_.speed_mps) {
     holding_ = true;
     at_rest_ = false;
+    pressure_due_ = false;
+    rest_in_s_ = in.decel_mps2 > 0 ? in.speed_mps / in.decel_mps2 : 0.0;
   }
-  if (!holding_) return;
+  if (!holding_) {
+    pressure_due_ = false;
+    return;
+  }
+  rest_in_s_ -= dt_;
+  const bool friction_holds = in.friction_decel_mps2 >= kHoldingShare * in.decel_mps2;
+  pressure_due_ = pressure_due_ || !in.braking || !friction_holds || in.speed_mps <= 0 || rest_in_s_ <= 0;
   // Once at rest, a held train that moves is rolling back.
-  if (speed_mps <= c_.rollback_mps) at_rest_ = true;
+  if (in.speed_mps <= c_.rollback_mps) at_rest_ = true;
   else if (at_rest_) rollback_ = true;
-  if (!traction_requested) {
+  if (!in.traction_requested) {
     requested_s_ = 0;
     return;
   }
@@ -20,8 +27,8 @@ void HoldingBrake::update(bool braking, double speed_mps, bool traction_requeste
   rollback_ = false;
   at_rest_ = false;
   requested_s_ += dt_;
-  if (braking) return;  // a brake demand still stands: traction waits for its release
-  if (tractive_n >= needed_n || requested_s_ >= c_.release_time_s) holding_ = false;
+  if (in.braking) return;  // a brake demand still stands: traction waits for its release
+  if (in.tractive_n >= in.needed_n || requested_s_ >= c_.release_time_s) holding_ = false;
 }
 
 }  // namespace brake::control

@@ -237,6 +237,46 @@ TEST(HoldingBrake, WithPhonicWheelsThatGoBlindAt2KmhItComesOnAtTheStopNotBefore)
   }
 }
 
+namespace {
+
+// A fifth of full service to rest on 90-tooth phonic wheels 1.5 % smaller
+// than configured, on the flat or 30 per mille uphill.
+bpl::Scenario low_level_stop(const std::string& track) {
+  return bpl::parse_scenario("name = \"low-level-stop\"\n[train]\nload = \"AW3\"\ninitial_speed_kmh = 40\n" + track +
+                                 "[command]\nmode = \"service\"\nlevel = 20\nhold_s = 5\n[actual]\n"
+                                 "tacho_pulses_per_rev = 90\nwheel_diameter_factor = 0.985\n",
+                             "low-level-stop.toml");
+}
+
+}  // namespace
+
+TEST(HoldingBrake, OnTheFlatItsPressureArrivesAtRestNotBeforeIt) {
+  // Sent below 0.5 km/h, the holding pressure reached the cylinders up to
+  // 0.4 s before rest and ended the stop 0.21 over its target (decel; 0.19
+  // adaptive); sent at rest, the stop ends within 0.03 in every mode.
+  for (auto mode : {bc::Mode::nominal, bc::Mode::decel, bc::Mode::adaptive}) {
+    const auto r = run(low_level_stop(""), mode);
+    ASSERT_TRUE(r.metrics.stopped);
+    EXPECT_TRUE(r.holding_at_end);
+    EXPECT_LT(r.metrics.held_drift_m, 0.001) << bc::mode_name(mode);
+    EXPECT_LT(std::abs(r.metrics.max_inst_decel_diff_after_buildup), 0.05) << bc::mode_name(mode);
+  }
+}
+
+TEST(HoldingBrake, WhereTheBrakeAppliedCouldNotHoldTheTrainItsPressureIsSentOnTheHold) {
+  // 30 per mille uphill does most of a fifth of full service: the friction
+  // brake applied at rest is less than the gradient's pull. Sent only at
+  // rest, the holding pressure let the train roll back 0.21 m (decel) and
+  // 0.15 m (adaptive) before it held; sent on the hold, 0.04 and 0.02.
+  for (auto mode : {bc::Mode::nominal, bc::Mode::decel, bc::Mode::adaptive}) {
+    const auto r = run(low_level_stop("[track]\ngradient_per_mille = 30\n"), mode);
+    ASSERT_TRUE(r.metrics.stopped);
+    EXPECT_TRUE(r.holding_at_end);
+    EXPECT_FALSE(r.rollback);
+    EXPECT_LT(r.metrics.rolled_back_m, 0.075) << bc::mode_name(mode);
+  }
+}
+
 TEST(HoldingBrake, AHoldTooWeakForTheGradientRollsBackIsReportedAndBrakedAtFullService) {
   // A holding pressure of 5 % of full service cannot hold 0.34 m/s^2 of gravity.
   brake::config::GatewayConfig weak;

@@ -1,7 +1,9 @@
 // The holding brake's state machine: held below its speed with a demand,
 // kept after the release until traction carries the train, and a train that
-// moves while held is rolling back.
+// moves while held is rolling back; when its pressure is sent.
 #include <gtest/gtest.h>
+
+#include <algorithm>
 
 #include "brake/control/holding_brake.hpp"
 
@@ -9,51 +11,109 @@ namespace bc = brake::control;
 
 namespace {
 constexpr double kDt = 0.01;
+constexpr double kDecel = 0.5;
+
+// On the flat the friction brake does all the braking.
+bc::HoldingBrake::Inputs flat(bool braking, double speed_mps, bool traction_requested, double tractive_n,
+                              double needed_n, double decel_mps2 = kDecel) {
+  return {.braking = braking,
+          .speed_mps = speed_mps,
+          .decel_mps2 = decel_mps2,
+          .friction_decel_mps2 = decel_mps2,
+          .traction_requested = traction_requested,
+          .tractive_n = tractive_n,
+          .needed_n = needed_n};
+}
 }  // namespace
 
 TEST(HoldingBrake, HoldsAfterTheReleaseUntilTractionThatCarriesTheTrain) {
   bc::HoldingBrake h(bc::HoldingConfig{}, kDt);
-  h.update(true, 2.0, false, 0, 30e3);
+  h.update(flat(true, 2.0, false, 0, 30e3));
   EXPECT_FALSE(h.holding());  // moving: not yet
-  h.update(true, 0.1, false, 0, 30e3);
+  h.update(flat(true, 0.1, false, 0, 30e3));
   EXPECT_TRUE(h.holding());   // below 0.5 km/h with a demand
-  for (int k = 0; k < 6000; ++k) h.update(false, 0, false, 0, 30e3);
+  for (int k = 0; k < 6000; ++k) h.update(flat(false, 0, false, 0, 30e3));
   EXPECT_TRUE(h.holding());   // released, no traction: held, a minute on
   // Traction asked for, but not yet the effort that holds the train: still held ...
-  for (int k = 0; k < 100; ++k) h.update(false, 0, true, 20e3, 30e3);
+  for (int k = 0; k < 100; ++k) h.update(flat(false, 0, true, 20e3, 30e3));
   EXPECT_TRUE(h.holding());
   // ... until it is there.
-  h.update(false, 0, true, 31e3, 30e3);
+  h.update(flat(false, 0, true, 31e3, 30e3));
   EXPECT_FALSE(h.holding());
 }
 
 TEST(HoldingBrake, WithoutAReportOfTractiveEffortTheHoldGivesWayAfterTheReleaseTime) {
   bc::HoldingBrake h(bc::HoldingConfig{}, kDt);  // 3 s
-  h.update(true, 0, false, 0, 30e3);
-  for (int k = 0; k < 290; ++k) h.update(false, 0, true, 0, 30e3);
+  h.update(flat(true, 0, false, 0, 30e3));
+  for (int k = 0; k < 290; ++k) h.update(flat(false, 0, true, 0, 30e3));
   EXPECT_TRUE(h.holding());
-  for (int k = 0; k < 20; ++k) h.update(false, 0, true, 0, 30e3);
+  for (int k = 0; k < 20; ++k) h.update(flat(false, 0, true, 0, 30e3));
   EXPECT_FALSE(h.holding());
   // A demand that still stands keeps the hold, traction or not.
   bc::HoldingBrake demanded(bc::HoldingConfig{}, kDt);
-  demanded.update(true, 0, false, 0, 0);
-  for (int k = 0; k < 1000; ++k) demanded.update(true, 0, true, 1e6, 0);
+  demanded.update(flat(true, 0, false, 0, 0));
+  for (int k = 0; k < 1000; ++k) demanded.update(flat(true, 0, true, 1e6, 0));
   EXPECT_TRUE(demanded.holding());
 }
 
 TEST(HoldingBrake, MovingOnceAtRestIsARollBackUntilTractionIsAskedFor) {
   bc::HoldingBrake h(bc::HoldingConfig{}, kDt);
-  h.update(true, 0.12, false, 0, 0);  // held while still rolling to a stop: no roll-back
-  h.update(true, 0.05, false, 0, 0);
+  h.update(flat(true, 0.12, false, 0, 0));  // held while still rolling to a stop: no roll-back
+  h.update(flat(true, 0.05, false, 0, 0));
   EXPECT_FALSE(h.rollback());
-  h.update(false, 0.0, false, 0, 0);  // at rest
-  h.update(false, 0.02, false, 0, 0); // below 0.1 km/h: still at rest
+  h.update(flat(false, 0.0, false, 0, 0));  // at rest
+  h.update(flat(false, 0.02, false, 0, 0)); // below 0.1 km/h: still at rest
   EXPECT_FALSE(h.rollback());
-  h.update(false, 0.05, false, 0, 0); // 0.18 km/h: rolling
+  h.update(flat(false, 0.05, false, 0, 0)); // 0.18 km/h: rolling
   EXPECT_TRUE(h.rollback());
   EXPECT_TRUE(h.holding());
-  h.update(false, 0.0, false, 0, 0);
+  h.update(flat(false, 0.0, false, 0, 0));
   EXPECT_TRUE(h.rollback());          // latched
-  h.update(false, 0.0, true, 0, 0);
+  h.update(flat(false, 0.0, true, 0, 0));
   EXPECT_FALSE(h.rollback());         // the driver acts
+}
+
+TEST(HoldingBrake, ItsPressureIsSentAtRestOrOnTheHoldWhereTheBrakeAppliedCouldNotHoldTheTrain) {
+  // Held at 0.4 km/h slowing at 0.2 m/s^2: the pressure is due at rest, 0.56 s on.
+  bc::HoldingBrake h(bc::HoldingConfig{}, kDt);
+  double speed = 0.4 / 3.6;
+  int due_at = -1;
+  for (int k = 0; k < 100 && due_at < 0; ++k, speed = std::max(0.0, speed - 0.2 * kDt)) {
+    h.update(flat(true, speed, false, 0, 0, 0.2));
+    EXPECT_TRUE(h.holding());
+    if (h.pressure_due()) due_at = k;
+  }
+  EXPECT_NEAR(due_at * kDt, 0.4 / 3.6 / 0.2, 0.015);
+  // A train that creeps without slowing is held by when it would have come to rest ...
+  bc::HoldingBrake creeping(bc::HoldingConfig{}, kDt);
+  int k = 0;
+  for (; k < 1000 && !creeping.pressure_due(); ++k) creeping.update(flat(true, 0.1, false, 0, 0, 0.1));
+  EXPECT_NEAR(k * kDt, 0.1 / 0.1, 0.015);
+  // ... and a released demand, or a lost speed, sends it at once.
+  bc::HoldingBrake released(bc::HoldingConfig{}, kDt);
+  released.update(flat(true, 0.12, false, 0, 0, 0.2));
+  EXPECT_FALSE(released.pressure_due());
+  released.update(flat(false, 0.11, false, 0, 0, 0.2));
+  EXPECT_TRUE(released.pressure_due());
+  bc::HoldingBrake blind(bc::HoldingConfig{}, kDt);
+  blind.update(flat(true, 0.12, false, 0, 0, 0.2));
+  blind.without_speed();
+  EXPECT_TRUE(blind.pressure_due());
+  // Uphill the gradient does most of the braking: 0.3 m/s^2 of it, the
+  // friction brake 0.1. At rest that brake cannot hold the train against the
+  // gradient's pull, so the pressure is sent on the hold; at 0.2 of 0.3 it can.
+  auto uphill = flat(true, 0.12, false, 0, 0, 0.3);
+  uphill.friction_decel_mps2 = 0.1;
+  bc::HoldingBrake steep(bc::HoldingConfig{}, kDt);
+  steep.update(uphill);
+  EXPECT_TRUE(steep.pressure_due());
+  uphill.friction_decel_mps2 = 0.2;
+  bc::HoldingBrake gentle(bc::HoldingConfig{}, kDt);
+  gentle.update(uphill);
+  EXPECT_FALSE(gentle.pressure_due());
+  // Never without a hold.
+  bc::HoldingBrake moving(bc::HoldingConfig{}, kDt);
+  moving.update(flat(true, 2.0, false, 0, 0, 0.2));
+  moving.without_speed();
+  EXPECT_FALSE(moving.pressure_due());
 }

@@ -121,7 +121,9 @@ class Controller {
   Masses masses(const Inputs& in, Faults& faults) const noexcept;
   double commanded_decel(const CommandInput& cmd, double speed) const noexcept;
   void supervise(const Inputs& in, bool braking, bool watched, double mass_ratio) noexcept;
-  void hold(const Inputs& in, bool braking, double speed, bool speed_ok, const Masses& m) noexcept;
+  // friction_decel: what the friction brake applied gives the train (u without ED).
+  void hold(const Inputs& in, bool braking, double speed, bool speed_ok, double friction_decel,
+            const Masses& m) noexcept;
   // F_B_nom from the feedback; ed_n is its ED part.
   double nominal_force(const Inputs& in, bool& pressures_ok, bool& ed_ok, double& ed_n) const noexcept;
   double disturbance_correction(bool braking, bool usable, bool sliding, double speed,
