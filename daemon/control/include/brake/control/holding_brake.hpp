@@ -12,9 +12,9 @@
 // friction brake applied holds the train at rest by itself, it is sent at
 // rest by the reference speed (below the phonic wheels' resolution, a
 // prediction), or when the demand is released; until it arrives that brake
-// holds the train. Where it does not (an uphill does
-// much of the braking), the pressure is sent on the hold: else the train
-// would roll back until it has arrived.
+// holds the train. Where it does not (an uphill does much of the braking),
+// the pressure is sent on the hold: else the train would roll back until it
+// has arrived.
 #include "brake/control/train_config.hpp"
 
 namespace brake::control {
