@@ -31,11 +31,13 @@ constexpr double kWspReleaseSlipMps = 0.15;
 constexpr double kKineticAdhesionRatio = 0.85;  // sliding adhesion below the peak
 
 // What a motor car's ED brake can physically give: 70 kN to 70 km/h, constant
-// power above, fading out between 8 and 3 km/h.
-const control::Curve& ed_physical_limit() {
-  static const control::Curve curve{{3 / 3.6, 0},      {8 / 3.6, 70e3},     {70 / 3.6, 70e3},
-                                    {90 / 3.6, 54.4e3}, {110 / 3.6, 44.5e3}, {140 / 3.6, 35e3}};
-  return curve;
+// power above, fading out between 8 and 3 km/h; or what the configuration
+// says blending may ask of it, where that is more (a train with stronger
+// motors, or a later fade, has them).
+double ed_limit_n(const control::TrainConfig& train, double speed_mps) noexcept {
+  static const control::Curve typical{{3 / 3.6, 0},      {8 / 3.6, 70e3},     {70 / 3.6, 70e3},
+                                      {90 / 3.6, 54.4e3}, {110 / 3.6, 44.5e3}, {140 / 3.6, 35e3}};
+  return std::max(typical(speed_mps), train.ed_capability_per_motor_car(speed_mps));
 }
 
 }  // namespace
@@ -147,7 +149,7 @@ double TrainModel::backup_pressure_pa(std::size_t bogie) const noexcept {
 void TrainModel::step(const Targets& targets) noexcept {
   const double dt = kStep;
   const bool backup = !targets.fresh;
-  const double ed_limit_n = ed_physical_limit()(speed_);
+  const double ed_limit = ed_limit_n(train_, speed_);
 
   // Traction units: ED follows the request with a lag, within what it can give now.
   for (std::size_t c = 0; c < train_.car_count; ++c) {
@@ -155,7 +157,7 @@ void TrainModel::step(const Targets& targets) noexcept {
     if (train_.cars[c].motor && scenario_.ed_enabled && !backup && !ed_tripped_[c]) {
       bool car_slides = false;
       for (std::size_t a = c * kAxlesPerCar; a < (c + 1) * kAxlesPerCar; ++a) car_slides = car_slides || axles_[a].sliding;
-      target = car_slides ? 0.0 : std::min(targets.ed_request_n[c], ed_limit_n);
+      target = car_slides ? 0.0 : std::min(targets.ed_request_n[c], ed_limit);
     }
     ed_achieved_n_[c] += (target - ed_achieved_n_[c]) * ed_lag_gain_;
   }
@@ -287,7 +289,7 @@ void TrainModel::update_sensors() noexcept {
     r.fault = car.motor && ed_tripped_[c];
     r.tractive_n = car.motor && motor_cars_ > 0 ? traction_n_ / static_cast<double>(motor_cars_) : 0.0;
     r.achieved_n = car.motor ? std::max(0.0, ed_achieved_n_[c] * car.ed_feedback_gain + kEdNoiseN * noise_()) : 0.0;
-    r.available_n = car.motor && scenario_.ed_enabled && !r.fault ? ed_physical_limit()(speed_) : 0.0;
+    r.available_n = car.motor && scenario_.ed_enabled && !r.fault ? ed_limit_n(train_, speed_) : 0.0;
     if (r.available_n > 0 && car.ed_available_noise_n > 0)
       r.available_n = std::max(0.0, r.available_n + car.ed_available_noise_n * noise_());
   }

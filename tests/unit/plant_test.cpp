@@ -43,6 +43,24 @@ TEST(TrainModel, FreeCoastingOnTheFlatFollowsDavisResistance) {
   EXPECT_NEAR(train.decel_mps2(), expected, 1e-4);
 }
 
+// The typical traction unit gives 70 kN; one configured to give more (a
+// train with stronger motors) is simulated with them, not capped at the typical.
+TEST(TrainModel, ATractionUnitGivesWhatItsConfigurationSaysBlendingMayAskOfIt) {
+  const auto typical = bc::paper_test_train();
+  auto strong = typical;
+  strong.train.ed_capability_per_motor_car = bc::Curve{{3 / 3.6, 0}, {10 / 3.6, 90e3}, {60 / 3.6, 90e3}};
+  const auto s = bpl::parse_scenario("name = \"t\"\n[train]\ninitial_speed_kmh = 40\ned_enabled = true\n", "t.toml");
+  bpl::Targets t;
+  t.fresh = true;
+  t.ed_request_n[0] = 100e3;
+  for (const auto& [config, expected_n] : {std::pair{typical, 70e3}, std::pair{strong, 90e3}}) {
+    bpl::TrainModel train(config.train, s);
+    for (int k = 0; k < 1500; ++k) train.step(t);
+    EXPECT_NEAR(train.ed_readings()[0].available_n, expected_n, 1.0);
+    EXPECT_NEAR(train.ed_readings()[0].achieved_n, expected_n, 2e3);
+  }
+}
+
 TEST(TrainModel, SteadyDecelerationOnAGradientIsGSinAtanI) {
   const auto config = bc::paper_test_train();
   bpl::TrainModel flat(config.train, coasting(60));
