@@ -435,6 +435,7 @@ void Controller::blend(const Inputs& in, bool braking, double target_force, cons
     capability_total += capability[c];
   }
   double ed_total = std::min(target_force, capability_total);
+  double ed_ahead = ed_total;  // what ED is sent, before the target's ramp
   // In the adaptive mode EP is sent the target's rising ramp ahead by the
   // cylinders' dead time (adaptive_ep_lead_s): what is sent arrives that
   // late, and without the lead the train trails its target through the
@@ -455,10 +456,30 @@ void Controller::blend(const Inputs& in, bool braking, double target_force, cons
     // and ED's regeneration be lost. EP that is releasing more slowly than
     // asked (a tenth of the demand over its request) is taken off ED's
     // request: ED is the fast actuator in both directions.
-    const double later = std::max(0.0, speed - target_decel_ * cylinder_lead_s_);
-    double capability_later = 0, ep_achieved = 0;
-    for (std::size_t c = 0; c < t.car_count; ++c)
-      capability_later += capability[c] > 0 ? std::min(capability[c], t.ed_capability_per_motor_car(later)) : 0.0;
+    // EP is sent what ED will not give a dead time on, where what is sent
+    // now arrives, plus the cylinders' lag times how fast that grows: a
+    // first-order lag follows x + tau x' with x, so EP meets the fade's
+    // corners as well as its ramp. Sent what ED will not give a dead time
+    // and lag on, which suits a ramp, it would meet the corners a lag early
+    // and late, and a steep fade over- and then under-brake by up to 0.37 of
+    // its rate times the lag. At the fade's end EP is so asked for a little
+    // more than the target for a moment, while its cylinders catch up; not
+    // into a slide.
+    auto capability_in = [&](double ahead_s) {
+      const double later = std::max(0.0, speed - target_decel_ * ahead_s);
+      double sum = 0;
+      for (std::size_t c = 0; c < t.car_count; ++c)
+        sum += capability[c] > 0 ? std::min(capability[c], t.ed_capability_per_motor_car(later)) : 0.0;
+      return sum;
+    };
+    const double dead_s = config_.supervision.cylinder_dead_time_s;
+    const double capability_arriving = capability_in(dead_s);
+    const double ep_arriving = std::max(0.0, target_force - capability_arriving);
+    double ep_lag = config_.supervision.cylinder_tau_s / kPlanStepS *
+                    (std::max(0.0, target_force - capability_in(dead_s + kPlanStepS)) - ep_arriving);
+    if (adaptive_sliding_) ep_lag = std::min(ep_lag, target_force - ep_arriving);
+    const double ep_planned = ep_arriving + ep_lag;
+    double ep_achieved = 0;
     for (std::size_t b = 0; b < t.bogie_count(); ++b)
       if (in.bogies[b].pressure_valid)
         ep_achieved += bogie_force_n(t.brake, bogie_friction(b),
@@ -467,12 +488,15 @@ void Controller::blend(const Inputs& in, bool braking, double target_force, cons
     // What ED was asked for last period and has not achieved, beyond a tenth
     // of it (its feedback's noise and gain error, not a lag worth EP's valves).
     const double ed_lagging = std::max(0.0, 0.9 * ed_planned_n_ - achieved_total);
-    const double ep_planned = std::max(0.0, target_force - std::min(target_force, capability_later));
-    const double ep_planned_ahead = std::max(0.0, target_force + ep_ahead_n - capability_later);  // what ED will not cover of the lead
-    ep_total = std::min(target_force, ep_planned + ed_lagging) + ep_planned_ahead - ep_planned;
+    const double ep_planned_ahead = std::max(0.0, target_force + ep_ahead_n - capability_arriving);  // what ED will not cover of the lead
+    ep_total = std::max(0.0, std::min(target_force, ep_arriving + ed_lagging) + ep_planned_ahead - ep_arriving + ep_lag);
     const bool ep_releasing = ep_achieved > ep_total + 0.1 * target_force;
     ed_total = std::min(capability_total,
                         std::max(0.0, target_force - (ep_releasing ? ep_achieved : std::min(ep_achieved, ep_planned))));
+    // ED too follows its request with a lag: where its fade limits it, it is
+    // sent what it can give once it has followed, or it trails the fade (two
+    // motor cars' 90 kN faded over 7 km/h over-brake by 0.06 m/s^2 so).
+    ed_ahead = std::min(ed_total, capability_in(config_.control.adaptive_ed_lag_s));
   }
   // The traction units follow their request with a lag: in the adaptive
   // mode, once its correction is on, ED is sent the target's jerk-limited
@@ -483,9 +507,9 @@ void Controller::blend(const Inputs& in, bool braking, double target_force, cons
   // by; no force is added ahead into a slide. The planner above judges ED by
   // its request without the lead.
   const double ramp_mps3 = adaptive_sliding_ ? std::min(0.0, target_ramp_mps3_) : target_ramp_mps3_;
-  double ed_sent = ed_total;
+  double ed_sent = ed_ahead;
   if (config_.control.mode == Mode::adaptive && adaptive_on_ && !emergency)
-    ed_sent = std::clamp(ed_total + config_.control.adaptive_ed_lag_s * ramp_mps3 * m.equivalent_total_kg, 0.0,
+    ed_sent = std::clamp(ed_ahead + config_.control.adaptive_ed_lag_s * ramp_mps3 * m.equivalent_total_kg, 0.0,
                          capability_total);
   ed_planned_n_ = ed_total;
   for (std::size_t c = 0; c < kMaxCars; ++c)

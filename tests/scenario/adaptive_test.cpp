@@ -201,11 +201,40 @@ TEST(Adaptive, OnAnEightCarTrainThatSlidesAllTheStopTheBrakeIsNeverTakenAway) {
   }
 }
 
+// A steep hand-over: two motor cars' 90 kN fade out between 10 and 3 km/h,
+// some 90 kN/s at 1 m/s^2 (plant/trains/four-car-strong-motors.toml).
+// EP sent a dead time and lag ahead met the fade's corners a lag early and
+// late: over the target mid-fade, under it at its end, up to 0.077 on seeds
+// 1-3. With the lag inverted and ED sent its fade a lag ahead: 0.027-0.035.
+// Nominal, which waits for EP to fill what ED no longer gives: 0.27 under.
+TEST(Adaptive, WhereStrongMotorsFadeFastTheHandOverToEpKeepsTheTarget) {
+  const auto four = brake::config::load_gateway_config(BRAKE_SOURCE_DIR "/plant/trains/four-car-strong-motors.toml");
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    auto s = bpl::parse_scenario("name = \"hand-over\"\n[train]\nload = \"AW2\"\ninitial_speed_kmh = 40\n"
+                                 "ed_enabled = true\n[command]\nmode = \"service\"\nlevel = 100\n",
+                                 "hand-over.toml");
+    s.seed = seed;
+    double worst = 0, nominal_worst = 0;
+    for (const auto mode : {bc::Mode::adaptive, bc::Mode::nominal}) {
+      const auto r = bpl::run_lockstep(s, mode, four, true);
+      ASSERT_TRUE(r.metrics.stopped) << seed;
+      double& w = mode == bc::Mode::adaptive ? worst : nominal_worst;
+      for (const auto& p : r.trace)
+        if (p.speed_mps < 12 / 3.6 && p.speed_mps > 0.5 / 3.6)
+          w = std::max(w, std::abs(p.decel_mps2 - p.target_decel_mps2));
+    }
+    std::printf("seed %u: through the hand-over within %.3f m/s^2 of the target (nominal %.3f)\n", seed, worst,
+                nominal_worst);
+    EXPECT_LT(worst, 0.045) << seed;
+    EXPECT_GT(nominal_worst, 0.2) << seed;  // the hand-over is as steep as it says
+  }
+}
+
 // The fleet without its faults (plant/campaigns/fleet-healthy.toml): 1,000
 // trains, each with every deviation of service scattered, on -30..+30 per
 // mille. Issue 11's fleet goal holds on them: after the build-up within 0.10
 // to p99 (0.087), better than decel at p50, p95 and p99, and with no more
-// valve actions than nominal (356 against 359 at p50, fewer at p99). With
+// valve actions than nominal (358 against 359 at p50, fewer at p99). With
 // the faults (fleet.toml) 20 of the 54 trains whose faults act in the brake
 // go beyond 0.10 in this mode, and every one in decel: a bogie or a traction
 // unit lost at once is answered only after the cylinders' dead time and lag.
@@ -355,7 +384,7 @@ TEST(Adaptive, WhenATractionUnitTripsTheCorrectionTakesNoForceAway) {
 // is sent the target's ramps ahead by its lag. On ato-1 the worst moment is
 // the step from 0.7 to 0.9 m/s^2 at 50 km/h: ED is at its limit there, and
 // the 0.2 s jerk-limited ramp is over before EP's dead time (0.3 s) is
-// (0.135, decel 0.176).
+// (0.133, decel 0.174).
 TEST(Adaptive, AtoStopsFollowTheJerkLimitedTargetCloserThanDecel) {
   for (const auto& [name, bound] : {std::pair{"ato-1", 0.14}, std::pair{"ato-2", 0.10}}) {
     const auto s = bpl::find_scenario(name, BRAKE_SOURCE_DIR "/plant/scenarios");

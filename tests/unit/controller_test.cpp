@@ -743,6 +743,53 @@ double advance_with_ed(PointMassLoop& loop, const bc::Outputs& out, std::array<d
   return ed;
 }
 
+// The adaptive mode's hand-over against cylinders that are exactly the
+// gateway's model of them (its dead time, then its lag) and a steep fade:
+// 90 kN fading between 10 and 3 km/h, 51 kN/s at 1 m/s^2. EP is sent what ED
+// will not give a dead time on plus the lag times its growth, ED its fade a
+// lag ahead, and ED and EP together give the target force through the fade.
+// EP sent a dead time and lag ahead instead, as a ramp would be, meets the
+// fade's corners a lag early and late: 7.1 kN off (a lag alone would be
+// 0.37 x 51 kN/s x 0.5 s = 9.4 kN).
+TEST(Controller, AdaptiveHandOverMeetsAFadesCornersThroughTheCylindersDeadTimeAndLag) {
+  PointMassLoop loop;
+  auto& t = loop.config.train;
+  loop.config.control.mode = bc::Mode::adaptive;
+  t.full_service_decel = bc::Curve{{0, 1.0}, {30, 1.0}};
+  t.ed_capability_per_motor_car = bc::Curve{{3 / 3.6, 0}, {10 / 3.6, 90e3}, {60 / 3.6, 90e3}};
+  loop.speed = 30 / 3.6;
+  bc::Controller controller(loop.config);
+  const auto& s = loop.config.supervision;
+  const double dt = loop.config.control.period_s;
+  const auto dead = static_cast<std::size_t>(std::lround(s.cylinder_dead_time_s / dt));
+  std::vector<std::array<double, bc::kMaxBogies>> sent(dead + 1);
+  std::array<double, bc::kMaxCars> ed_achieved{};
+  const double ed_gain = 1 - std::exp(-dt / loop.config.control.adaptive_ed_lag_s);
+  double worst_n = 0;
+  for (std::size_t k = 0; loop.speed > 1 / 3.6; ++k) {
+    auto in = loop.inputs();
+    for (std::size_t c = 0; c < t.car_count; ++c)
+      if (t.cars[c].motor) in.ed[c] = {ed_achieved[c], t.ed_capability_per_motor_car(loop.speed), false, true};
+    const auto& out = controller.step(in);
+    sent[k % sent.size()] = out.target_pressure_pa;
+    const auto& arriving = sent[(k + 1) % sent.size()];  // sent a dead time ago
+    double force = 0;
+    for (std::size_t b = 0; b < t.bogie_count(); ++b) {
+      loop.pressure[b] += (arriving[b] - loop.pressure[b]) * (1 - std::exp(-dt / s.cylinder_tau_s));
+      force += bc::bogie_force_n(t.brake, t.cars[b / 2].motor ? t.brake.preset_friction_motor : t.brake.preset_friction_trailer,
+                                 loop.pressure[b]);
+    }
+    for (std::size_t c = 0; c < t.car_count; ++c) {
+      ed_achieved[c] += (std::min(out.ed_request_n[c], t.ed_capability_per_motor_car(loop.speed)) - ed_achieved[c]) * ed_gain;
+      force += ed_achieved[c];
+    }
+    loop.speed -= force / loop.mass_equivalent() * dt;
+    loop.time += dt;
+    if (loop.speed < 12 / 3.6) worst_n = std::max(worst_n, std::abs(force - out.status.target_force_n));
+  }
+  EXPECT_LT(worst_n, 2e3);  // 1.2 kN
+}
+
 // ED follows its request with a first-order lag (adaptive_ed_lag_s). Once the
 // adaptive mode's correction is on, ED is sent the target's jerk-limited ramp
 // ahead by that lag and meets the target in step. Decel's ED trails the 0.2 s

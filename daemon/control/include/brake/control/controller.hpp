@@ -161,6 +161,9 @@ class Controller {
   double cylinder_lead_s_;   // how long what is sent takes to act: the cylinders' dead time and lag
   double refill_s_;          // from a bogie's last slide until its cylinders have refilled after the dump
   double ed_lag_gain_;       // a traction unit's response per period (adaptive_ed_lag_s)
+  // The hand-over's growth is taken over this much of the speed to come:
+  // short against the cylinders' lag, long against the period.
+  static constexpr double kPlanStepS = 0.1;
   double since_initiation_s_ = 0;
   bool estimating_ = false;
   double braking_time_s_ = 0;
