@@ -491,12 +491,16 @@ void Controller::blend(const Inputs& in, bool braking, double target_force, cons
     const double ep_planned_ahead = std::max(0.0, target_force + ep_ahead_n - capability_arriving);  // what ED will not cover of the lead
     ep_total = std::max(0.0, std::min(target_force, ep_arriving + ed_lagging) + ep_planned_ahead - ep_arriving + ep_lag);
     const bool ep_releasing = ep_achieved > ep_total + 0.1 * target_force;
-    ed_total = std::min(capability_total,
-                        std::max(0.0, target_force - (ep_releasing ? ep_achieved : std::min(ep_achieved, ep_planned))));
+    const double ed_needed = std::max(0.0, target_force - (ep_releasing ? ep_achieved : std::min(ep_achieved, ep_planned)));
+    ed_total = std::min(capability_total, ed_needed);
     // ED too follows its request with a lag: where its fade limits it, it is
     // sent what it can give once it has followed, or it trails the fade (two
-    // motor cars' 90 kN faded over 7 km/h over-brake by 0.06 m/s^2 so).
-    ed_ahead = std::min(ed_total, capability_in(config_.control.adaptive_ed_lag_s));
+    // motor cars' 90 kN faded over 7 km/h over-brake by 0.06 m/s^2 so). Less
+    // so where EP is short by more than ED may give now (a failed bogie's
+    // share on its way to the others): ED's trailing fills some of that, and
+    // the lead is gone once the shortfall is the fade over the lag.
+    const double ed_later = capability_in(config_.control.adaptive_ed_lag_s);
+    ed_ahead = std::min(ed_total, std::max(ed_later, std::min(capability_total, ed_needed - (capability_total - ed_later))));
   }
   // The traction units follow their request with a lag: in the adaptive
   // mode, once its correction is on, ED is sent the target's jerk-limited

@@ -7,8 +7,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 #include "brake/config/gateway_config.hpp"
 #include "brake/plant/lockstep.hpp"
@@ -30,6 +32,28 @@ bpl::Scenario seeded(std::string_view name, unsigned seed) {
   auto s = bpl::find_scenario(std::string(name), BRAKE_SOURCE_DIR "/plant/scenarios");
   s.seed = seed;
   return s;
+}
+
+// A scenario written out in the test, with its noise seed.
+bpl::Scenario written(const std::string& text, unsigned seed) {
+  auto s = bpl::parse_scenario(text, "test.toml");
+  s.seed = seed;
+  return s;
+}
+
+// How far the train falls short of its target and goes beyond it, the most,
+// through the hand-over to EP: below this speed, until the holding brake.
+struct OffTarget {
+  double under = 0, over = 0;
+};
+OffTarget through_hand_over(const std::vector<bpl::TracePoint>& trace, double below_kmh) {
+  OffTarget o;
+  for (const auto& p : trace)
+    if (p.speed_mps < below_kmh / 3.6 && p.speed_mps > 0.5 / 3.6) {
+      o.under = std::max(o.under, p.target_decel_mps2 - p.decel_mps2);
+      o.over = std::max(o.over, p.decel_mps2 - p.target_decel_mps2);
+    }
+  return o;
 }
 
 Worst worst_over_seeds(std::string_view name, bc::Mode mode) {
@@ -205,28 +229,42 @@ TEST(Adaptive, OnAnEightCarTrainThatSlidesAllTheStopTheBrakeIsNeverTakenAway) {
 // some 90 kN/s at 1 m/s^2 (plant/trains/four-car-strong-motors.toml).
 // EP sent a dead time and lag ahead met the fade's corners a lag early and
 // late: over the target mid-fade, under it at its end, up to 0.077 on seeds
-// 1-3. With the lag inverted and ED sent its fade a lag ahead: 0.027-0.035.
+// 1-3. With the lag inverted and ED sent its fade a lag ahead: 0.036.
 // Nominal, which waits for EP to fill what ED no longer gives: 0.27 under.
 TEST(Adaptive, WhereStrongMotorsFadeFastTheHandOverToEpKeepsTheTarget) {
   const auto four = brake::config::load_gateway_config(BRAKE_SOURCE_DIR "/plant/trains/four-car-strong-motors.toml");
   for (unsigned seed = 1; seed <= 3; ++seed) {
-    auto s = bpl::parse_scenario("name = \"hand-over\"\n[train]\nload = \"AW2\"\ninitial_speed_kmh = 40\n"
-                                 "ed_enabled = true\n[command]\nmode = \"service\"\nlevel = 100\n",
-                                 "hand-over.toml");
-    s.seed = seed;
+    const auto s = written("name = \"hand-over\"\n[train]\nload = \"AW2\"\ninitial_speed_kmh = 40\n"
+                           "ed_enabled = true\n[command]\nmode = \"service\"\nlevel = 100\n",
+                           seed);
     double worst = 0, nominal_worst = 0;
     for (const auto mode : {bc::Mode::adaptive, bc::Mode::nominal}) {
       const auto r = bpl::run_lockstep(s, mode, four, true);
       ASSERT_TRUE(r.metrics.stopped) << seed;
-      double& w = mode == bc::Mode::adaptive ? worst : nominal_worst;
-      for (const auto& p : r.trace)
-        if (p.speed_mps < 12 / 3.6 && p.speed_mps > 0.5 / 3.6)
-          w = std::max(w, std::abs(p.decel_mps2 - p.target_decel_mps2));
+      const auto off = through_hand_over(r.trace, 12);
+      (mode == bc::Mode::adaptive ? worst : nominal_worst) = std::max(off.under, off.over);
     }
     std::printf("seed %u: through the hand-over within %.3f m/s^2 of the target (nominal %.3f)\n", seed, worst,
                 nominal_worst);
     EXPECT_LT(worst, 0.045) << seed;
     EXPECT_GT(nominal_worst, 0.2) << seed;  // the hand-over is as steep as it says
+  }
+}
+
+// A motor bogie cut out mid-brake keeps what it had, and what its target
+// grows by in the hand-over goes to the other bogies, later than it is
+// planned. ED, at its fade, fills some of that by trailing its request: sent
+// its fade a lag ahead there too, it would not, and the train under-braked
+// through the hand-over by 0.083-0.088 (seeds 1-3) instead of 0.053-0.057.
+TEST(Adaptive, WithAMotorBogieCutOutEdStillFillsWhatThatBogieLacksInTheHandOver) {
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    const auto s = written("name = \"cut-out\"\n[train]\nload = \"AW2\"\ninitial_speed_kmh = 60\n"
+                           "ed_enabled = true\n[command]\nmode = \"service\"\nlevel = 100\n"
+                           "[actual]\ncut_out_at_s = { 1 = 10 }\ntacho_pulses_per_rev = 90\n",
+                           seed);
+    const auto r = bpl::run_lockstep(s, bc::Mode::adaptive, brake::config::GatewayConfig{}, true);
+    ASSERT_TRUE(r.metrics.stopped) << seed;
+    EXPECT_LT(through_hand_over(r.trace, 18).under, 0.07) << seed;
   }
 }
 
@@ -384,7 +422,10 @@ TEST(Adaptive, WhenATractionUnitTripsTheCorrectionTakesNoForceAway) {
 // is sent the target's ramps ahead by its lag. On ato-1 the worst moment is
 // the step from 0.7 to 0.9 m/s^2 at 50 km/h: ED is at its limit there, and
 // the 0.2 s jerk-limited ramp is over before EP's dead time (0.3 s) is
-// (0.133, decel 0.174).
+// (0.133, decel 0.174). On ato-2 it is the step down from 0.8 to 0.55 m/s^2
+// at 17 km/h, as ED's fade begins: EP, filled for the fade ahead, exhausts
+// more slowly than the cylinders' model says, and ED fills by the model
+// (0.075, decel 0.161).
 TEST(Adaptive, AtoStopsFollowTheJerkLimitedTargetCloserThanDecel) {
   for (const auto& [name, bound] : {std::pair{"ato-1", 0.14}, std::pair{"ato-2", 0.10}}) {
     const auto s = bpl::find_scenario(name, BRAKE_SOURCE_DIR "/plant/scenarios");
