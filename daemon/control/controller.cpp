@@ -500,7 +500,7 @@ void Controller::blend(const Inputs& in, bool braking, double target_force, cons
     // share on its way to the others): ED's trailing fills some of that, and
     // the lead is gone once the shortfall is the fade over the lag.
     const double ed_later = capability_in(config_.control.adaptive_ed_lag_s);
-    ed_ahead = std::min(ed_total, std::max(ed_later, std::min(capability_total, ed_needed - (capability_total - ed_later))));
+    ed_ahead = std::min(ed_total, std::clamp(ed_needed - (capability_total - ed_later), ed_later, capability_total));
   }
   // The traction units follow their request with a lag: in the adaptive
   // mode, once its correction is on, ED is sent the target's jerk-limited

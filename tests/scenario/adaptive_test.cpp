@@ -204,11 +204,10 @@ TEST(Adaptive, OnRailOfAnyPoorAdhesionItStopsAsNominalDoesAndWearsTheValvesLess)
 TEST(Adaptive, OnAnEightCarTrainThatSlidesAllTheStopTheBrakeIsNeverTakenAway) {
   const auto eight = brake::config::load_gateway_config(BRAKE_SOURCE_DIR "/plant/trains/eight-car-all-motor.toml");
   for (unsigned seed = 1; seed <= 3; ++seed) {
-    auto s = bpl::parse_scenario("name = \"poor-rail-downhill\"\n[train]\nload = \"AW3\"\ninitial_speed_kmh = 140\n"
-                                 "ed_enabled = true\n[adhesion]\nmu = 0.07\n[friction]\nconstant = 0.35\n"
-                                 "[track]\ngradient_per_mille = -20\n[command]\nmode = \"service\"\nlevel = 100\n",
-                                 "poor-rail-downhill.toml");
-    s.seed = seed;
+    const auto s = written("name = \"poor-rail-downhill\"\n[train]\nload = \"AW3\"\ninitial_speed_kmh = 140\n"
+                           "ed_enabled = true\n[adhesion]\nmu = 0.07\n[friction]\nconstant = 0.35\n"
+                           "[track]\ngradient_per_mille = -20\n[command]\nmode = \"service\"\nlevel = 100\n",
+                           seed);
     const auto a = bpl::run_lockstep(s, bc::Mode::adaptive, eight, true);
     const auto n = bpl::run_lockstep(s, bc::Mode::nominal, eight).metrics;
     ASSERT_TRUE(a.metrics.stopped) << seed;
