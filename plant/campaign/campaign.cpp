@@ -116,6 +116,9 @@ Campaign parse_campaign(std::string_view toml_text, const std::string& file_name
                         const std::filesystem::path& scenario_dir, const config::GatewayConfig& train) {
   const toml::table root = config::parse_toml(toml_text, file_name);
   const config::Reader r(root, file_name);
+  // A scenario given where a campaign is asked for: say so, rather than name its first key as unknown.
+  if (!root.contains("scenarios") && (root.contains("train") || root.contains("command")))
+    r.fail(nullptr, "scenarios", "required: this file is a scenario, not a campaign (run it with --scenario)");
   r.only_known_keys({"name", "description", "scenarios", "modes", "seeds", "draws", "random_seed", "grid.*",
                      "random.*", "plot.x", "plot.y"});
   Campaign c;

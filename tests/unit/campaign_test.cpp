@@ -85,6 +85,8 @@ TEST(Campaign, ErrorsNameFileLineAndKeyAndNothingRuns) {
   EXPECT_EQ(error_of("scenarios = [\"friction-0.5\"]\n"), "test.toml: name: required");
   EXPECT_EQ(error_of("name = \"x\"\nscenarios = [\"friction-0.5\"]\nruns = 3\n"), "test.toml:3: runs: unknown key");
   EXPECT_EQ(error_of("name = \"x\"\n"), "test.toml: scenarios: required: a list of scenario names or files");
+  EXPECT_EQ(error_of("name = \"x\"\n[train]\nload = \"AW3\"\n[command]\nmode = \"service\"\nlevel = 100\n"),
+            "test.toml: scenarios: required: this file is a scenario, not a campaign (run it with --scenario)");
   EXPECT_NE(error_of("name = \"x\"\nscenarios = [\"no-such-scenario\"]\n")
                 .find("test.toml:2: scenarios: no-such-scenario: no such scenario"),
             std::string::npos);
@@ -131,10 +133,11 @@ TEST(Campaign, OfZeroRunsIsAnErrorNamingWhatIsEmpty) {
 }
 
 TEST(Campaign, TheShippedCampaignsParse) {
-  for (const char* name : {"paper-envelope", "fleet"}) {
+  for (const auto& [name, runs] : {std::pair{"paper-envelope", 12960u}, std::pair{"fleet", 3000u},
+                                   std::pair{"fleet-healthy", 3000u}, std::pair{"poor-rail", 405u}}) {
     const auto c = bpl::load_campaign(BRAKE_SOURCE_DIR "/plant/campaigns/" + std::string(name) + ".toml", kScenarios,
                                       brake::config::GatewayConfig{});
-    EXPECT_GT(c.runs(), 1000u) << name;
+    EXPECT_EQ(c.runs(), runs) << name;
   }
 }
 
