@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "brake/plant/brake_cylinder.hpp"
 #include "brake/plant/gaussian_noise.hpp"
@@ -139,6 +140,46 @@ TEST(BrakeCylinder, StepResponseHasItsDeadTimeAndReaches90PercentIn1p5To2s) {
   for (int k = 0; k < 2000; ++k) cylinder.step(target, cylinder.pilot_pa(), false);
   EXPECT_EQ(cylinder.valve_actions(), actions);
   EXPECT_LE(actions, 3u);
+}
+
+// What following a slowly moving target costs a bogie unit: its valves act
+// 20 ms after it asks, and at 250-450 kPa the pilot moves 9-13 kPa
+// meanwhile, about the hold band's 10 kPa: a pulse overshoots into the
+// opposite valve's band, often, and that pulse undershoots again. Following
+// a ramp of 12 kPa/s the unit acts 22.5 times per 100 kPa; sent in steps
+// of 20 kPa, 3.4 times per step. docs/validation.md bounds ramp-varying's
+// valve actions by these figures. A unit whose valves act at once, with a
+// band of 15 kPa, acts 11.7 times per 100 kPa and once per step.
+TEST(BrakeCylinder, FollowingASlowRampCostsAValveActionEveryFewKpa) {
+  struct Cost {
+    unsigned actions = 0, steps = 0;
+  };
+  auto follow = [](double step_pa) {
+    bpl::GaussianNoise noise(1);
+    Cost cost;
+    for (const double sign : {1.0, -1.0}) {  // 180 kPa up from 250 kPa, and down from 450 kPa
+      bpl::BrakeCylinder cylinder;
+      const double from = sign > 0 ? 250e3 : 450e3;
+      for (int k = 0; k < 5000; ++k) cylinder.step(from, cylinder.pilot_pa() + 1.5e3 * noise(), false);
+      const auto settled = cylinder.valve_actions();
+      double sent = from;
+      for (int k = 0; k < 15000; ++k) {
+        const double target = from + sign * 12.0 * k;
+        if (k % 10 == 0 && std::abs(target - sent) >= step_pa / 2) {  // a control period
+          sent = target + sign * step_pa / 2;
+          cost.steps += step_pa > 0;
+        }
+        cylinder.step(sent, cylinder.pilot_pa() + 1.5e3 * noise(), false);
+      }
+      cost.actions += cylinder.valve_actions() - settled;
+    }
+    return cost;
+  };
+  const Cost ramp = follow(0), steps = follow(20e3);
+  std::printf("per 100 kPa: ramp %.1f, steps of 20 kPa %.1f (%u actions in %u steps)\n", ramp.actions / 3.6,
+              steps.actions / 3.6, steps.actions, steps.steps);
+  EXPECT_GE(ramp.actions / 3.6, 18.0);
+  EXPECT_GT(steps.actions, 2 * steps.steps);
 }
 
 TEST(BrakeCylinder, LocalLoopTracksItsOwnErringSensor) {
