@@ -151,16 +151,18 @@ TEST(BrakeCylinder, StepResponseHasItsDeadTimeAndReaches90PercentIn1p5To2s) {
 // valve actions by these figures. A unit whose valves act at once, with a
 // band of 15 kPa, acts 11.7 times per 100 kPa and once per step.
 TEST(BrakeCylinder, FollowingASlowRampCostsAValveActionEveryFewKpa) {
+  constexpr double kTransducerNoisePa = 1.5e3;  // the bogie unit's reading, as TrainModel gives it
+  constexpr double kTravelHundredsOfKpa = 3.6;  // 180 kPa up and 180 down
   struct Cost {
     unsigned actions = 0, steps = 0;
   };
-  auto follow = [](double step_pa) {
+  auto follow = [&](double step_pa) {
     bpl::GaussianNoise noise(1);
     Cost cost;
     for (const double sign : {1.0, -1.0}) {  // 180 kPa up from 250 kPa, and down from 450 kPa
       bpl::BrakeCylinder cylinder;
       const double from = sign > 0 ? 250e3 : 450e3;
-      for (int k = 0; k < 5000; ++k) cylinder.step(from, cylinder.pilot_pa() + 1.5e3 * noise(), false);
+      for (int k = 0; k < 5000; ++k) cylinder.step(from, cylinder.pilot_pa() + kTransducerNoisePa * noise(), false);
       const auto settled = cylinder.valve_actions();
       double sent = from;
       for (int k = 0; k < 15000; ++k) {
@@ -169,16 +171,16 @@ TEST(BrakeCylinder, FollowingASlowRampCostsAValveActionEveryFewKpa) {
           sent = target + sign * step_pa / 2;
           cost.steps += step_pa > 0;
         }
-        cylinder.step(sent, cylinder.pilot_pa() + 1.5e3 * noise(), false);
+        cylinder.step(sent, cylinder.pilot_pa() + kTransducerNoisePa * noise(), false);
       }
       cost.actions += cylinder.valve_actions() - settled;
     }
     return cost;
   };
   const Cost ramp = follow(0), steps = follow(20e3);
-  std::printf("per 100 kPa: ramp %.1f, steps of 20 kPa %.1f (%u actions in %u steps)\n", ramp.actions / 3.6,
-              steps.actions / 3.6, steps.actions, steps.steps);
-  EXPECT_GE(ramp.actions / 3.6, 18.0);
+  std::printf("per 100 kPa: ramp %.1f, steps of 20 kPa %.1f (%u actions in %u steps)\n",
+              ramp.actions / kTravelHundredsOfKpa, steps.actions / kTravelHundredsOfKpa, steps.actions, steps.steps);
+  EXPECT_GE(ramp.actions / kTravelHundredsOfKpa, 18.0);
   EXPECT_GT(steps.actions, 2 * steps.steps);
 }
 
