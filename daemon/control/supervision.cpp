@@ -5,21 +5,34 @@
 
 namespace brake::control {
 
+DecelSupervision::DecelSupervision(const SupervisionConfig& config, double period_s) noexcept
+    : c_(config),
+      block_periods_(std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(config.decel_time_s / kBlocks / period_s)))) {}
+
 void DecelSupervision::update(bool braking, bool watched, double target_mps2, double measured_mps2) noexcept {
   if (!braking) {
-    below_s_ = above_s_ = within_s_ = 0;
+    blocks_ = head_ = open_periods_ = within_blocks_ = 0;
+    open_sum_ = error_ = 0;
     shortfall_ = excess_ = false;
-    error_ = 0;
     return;
   }
   if (!watched) return;  // hold what was found: a slide or the last metres say nothing new
-  error_ = measured_mps2 - target_mps2;
-  below_s_ = error_ < -c_.decel_margin_mps2 ? below_s_ + dt_ : 0;
-  above_s_ = error_ > c_.decel_margin_mps2 ? above_s_ + dt_ : 0;
-  within_s_ = std::abs(error_) <= c_.decel_margin_mps2 ? within_s_ + dt_ : 0;
-  if (below_s_ >= c_.decel_time_s) shortfall_ = true;
-  if (above_s_ >= c_.decel_time_s) excess_ = true;
-  if (within_s_ >= c_.decel_time_s) shortfall_ = excess_ = false;
+  open_sum_ += measured_mps2 - target_mps2;
+  if (++open_periods_ < block_periods_) return;
+  // A block is complete: it takes the oldest's place, and the window is judged.
+  block_sum_[head_] = open_sum_;
+  head_ = (head_ + 1) % kBlocks;
+  blocks_ = std::min(blocks_ + 1, kBlocks);
+  open_sum_ = 0;
+  open_periods_ = 0;
+  double sum = 0;
+  for (std::size_t i = 0; i < blocks_; ++i) sum += block_sum_[i];
+  error_ = sum / static_cast<double>(blocks_ * block_periods_);
+  if (blocks_ < kBlocks) return;  // not yet a whole window watched
+  if (error_ < -c_.decel_margin_mps2) shortfall_ = true;
+  if (error_ > c_.decel_margin_mps2) excess_ = true;
+  within_blocks_ = std::abs(error_) <= c_.decel_margin_mps2 ? within_blocks_ + 1 : 0;
+  if (within_blocks_ >= kBlocks) shortfall_ = excess_ = false;
 }
 
 BogieSupervision::BogieSupervision(const SupervisionConfig& config, double period_s) noexcept

@@ -254,11 +254,11 @@ void GatewayService::report(double now_s) {
   }
   // What supervision finds is logged once, at its onset, with what it found.
   if (risen & bp::fault_decel_shortfall)
-    log_.error("deceleration shortfall: {:+.2f} m/s^2 against the target of {:.2f} for {:.1f} s: the train brakes "
+    log_.error("deceleration shortfall: {:+.2f} m/s^2 against the target of {:.2f} over {:.1f} s: the train brakes "
                "less than commanded", status.decel_error_mps2, status.target_decel_mps2,
                config_.control.supervision.decel_time_s);
   if (risen & bp::fault_decel_excess)
-    log_.warn("deceleration excess: {:+.2f} m/s^2 against the target of {:.2f} for {:.1f} s", status.decel_error_mps2,
+    log_.warn("deceleration excess: {:+.2f} m/s^2 against the target of {:.2f} over {:.1f} s", status.decel_error_mps2,
               status.target_decel_mps2, config_.control.supervision.decel_time_s);
   if (risen & bp::fault_load_implausible)
     log_.warn("load reading implausible: the closed loop brakes as if the train weighed {:.0f} t, its air springs "

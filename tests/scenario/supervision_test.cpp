@@ -8,9 +8,11 @@
 #include <string>
 
 #include "brake/control/brake_force.hpp"
+#include "brake/plant/campaign.hpp"
 #include "brake/plant/lockstep.hpp"
 #include "brake/plant/true_train.hpp"
 #include "brake/proto/catalogue.hpp"
+#include "campaign_report.hpp"
 #include "report.hpp"
 
 namespace bc = brake::control;
@@ -159,6 +161,42 @@ TEST(Supervision, DecelModeRaisesNoShortfallOrExcessOnThePapersRowsNominalRaises
       EXPECT_EQ(excess, n.metrics.avg_decel_diff > 0.2) << name;
     }
   }
+}
+
+// A shortfall is judged on its mean over the supervision's time. The measured
+// deceleration of phonic wheels scatters by some 0.05 m/s^2; judged period
+// by period, a reading within the margin every few periods started the time
+// again, and of the 1,000 healthy fleet trains 97 of the 227 that braked more
+// than 0.15 short over the stop in nominal raised nothing (the worst 0.244
+// short, 29 % long). The adaptive mode brakes the same trains on target: no
+// shortfall there is a false alarm.
+TEST(Supervision, EveryFleetTrainThatBrakesShortBeyondTheMarginIsReportedNoneThatBrakesOnTarget) {
+  const auto c = bpl::parse_campaign(R"(name = "fleet-supervision"
+scenarios = ["fleet-train.toml"]
+modes = ["nominal", "adaptive"]
+seeds = 200
+[random]
+"track.gradient_per_mille" = [-30, 30]
+[grid]
+"variation.cut_out_at_s" = [0]
+"variation.ed_trip_at_s" = [0]
+"variation.pressure_sensor_stuck_kpa" = [0]
+)",
+                                     BRAKE_SOURCE_DIR "/plant/campaigns/fleet-supervision.toml", kScenarios, {});
+  const auto results = bpl::run_campaign(c, {}, 2);
+  int short_runs = 0;
+  for (std::size_t i = 0; i < c.runs(); ++i) {
+    const auto run = c.run(i);
+    const auto& r = results[i];
+    const bool reported = r.faults_raised & bp::fault_decel_shortfall;
+    if (run.mode == bc::Mode::adaptive) {
+      EXPECT_FALSE(reported) << "seed " << run.seed << ": " << r.metrics.avg_decel_diff;
+    } else if (r.metrics.avg_decel_diff < -0.15) {
+      ++short_runs;
+      EXPECT_TRUE(reported) << "seed " << run.seed << ": " << r.metrics.avg_decel_diff;
+    }
+  }
+  EXPECT_GT(short_runs, 20);  // the fleet's scatter makes nominal short often enough to tell
 }
 
 // A bogie cut out from the start, a cylinder that starts leaking mid-brake:

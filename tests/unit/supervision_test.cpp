@@ -17,8 +17,8 @@ int periods(double seconds) { return static_cast<int>(std::lround(seconds / kDt)
 
 }  // namespace
 
-TEST(DecelSupervision, AShortfallIsRaisedAfterItsTimeBeyondTheMarginAndClearsAfterAsLongWithin) {
-  const bc::SupervisionConfig c;  // 0.15 m/s^2 for 2 s
+TEST(DecelSupervision, AShortfallIsRaisedWhenTheMeanOverItsTimeIsBeyondTheMarginAndClearsAfterAsLongWithin) {
+  const bc::SupervisionConfig c;  // 0.15 m/s^2 on average over 2 s
   bc::DecelSupervision s(c, kDt);
   for (int k = 0; k < periods(1.9); ++k) s.update(true, true, 1.0, 0.8);
   EXPECT_FALSE(s.shortfall());
@@ -29,21 +29,42 @@ TEST(DecelSupervision, AShortfallIsRaisedAfterItsTimeBeyondTheMarginAndClearsAft
   // Not watched (a slide, the last metres): what was found holds.
   for (int k = 0; k < periods(5); ++k) s.update(true, false, 1.0, 1.0);
   EXPECT_TRUE(s.shortfall());
-  // Back within the margin for its time: cleared.
-  for (int k = 0; k < periods(1.9); ++k) s.update(true, true, 1.0, 0.9);
+  // Back to 0.05 short: the mean is within the margin after 0.7 s, and has
+  // been for the supervision's time 1.9 s later.
+  for (int k = 0; k < periods(2.5); ++k) s.update(true, true, 1.0, 0.95);
   EXPECT_TRUE(s.shortfall());
-  for (int k = 0; k < periods(0.2); ++k) s.update(true, true, 1.0, 0.9);
+  for (int k = 0; k < periods(0.2); ++k) s.update(true, true, 1.0, 0.95);
   EXPECT_FALSE(s.shortfall());
-  // An interrupted excess starts its time again.
-  for (int k = 0; k < periods(1.5); ++k) s.update(true, true, 1.0, 1.2);
-  s.update(true, true, 1.0, 1.1);
-  for (int k = 0; k < periods(1.5); ++k) s.update(true, true, 1.0, 1.2);
-  EXPECT_FALSE(s.excess());
-  for (int k = 0; k < periods(0.6); ++k) s.update(true, true, 1.0, 1.2);
+  // Release clears everything, the window too.
+  for (int k = 0; k < periods(2.1); ++k) s.update(true, true, 1.0, 1.2);
   EXPECT_TRUE(s.excess());
-  // Release clears everything.
   s.update(false, false, 0, 0);
   EXPECT_FALSE(s.excess());
+  for (int k = 0; k < periods(1.9); ++k) s.update(true, true, 1.0, 1.2);
+  EXPECT_FALSE(s.excess());
+}
+
+// The measured deceleration of phonic wheels scatters by some 0.05 m/s^2: a
+// train 0.2 short that reads within the margin every fourth period is short
+// all the same (judged period by period, it would never be reported).
+TEST(DecelSupervision, AShortfallWhoseReadingsDipIntoTheMarginNowAndThenIsReported) {
+  bc::DecelSupervision s(bc::SupervisionConfig{}, kDt);
+  for (int k = 0; k < periods(2.1); ++k) s.update(true, true, 1.0, k % 4 == 3 ? 0.95 : 0.75);
+  EXPECT_TRUE(s.shortfall());
+  EXPECT_NEAR(s.error_mps2(), -0.2, 1e-9);
+}
+
+// A second of 0.25 too much in a window otherwise on target is 0.125 over the
+// window: no excess. 0.2 too much for the whole window is one.
+TEST(DecelSupervision, ATransientBeyondTheMarginIsJudgedByWhatItDoesToTheWindow) {
+  bc::DecelSupervision s(bc::SupervisionConfig{}, kDt);
+  for (int k = 0; k < periods(1); ++k) s.update(true, true, 1.0, 1.0);
+  for (int k = 0; k < periods(1); ++k) s.update(true, true, 1.0, 1.25);
+  for (int k = 0; k < periods(1); ++k) s.update(true, true, 1.0, 1.0);
+  EXPECT_FALSE(s.excess());
+  EXPECT_NEAR(s.error_mps2(), 0.125, 1e-9);
+  for (int k = 0; k < periods(2.1); ++k) s.update(true, true, 1.0, 1.2);
+  EXPECT_TRUE(s.excess());
 }
 
 namespace {

@@ -80,7 +80,7 @@ struct Status {
   double nominal_mass_kg = 0;      // including rotating mass
   double nominal_force_n = 0;      // F_B_nom from feedback, Eq. (3)
   double target_force_n = 0;
-  double decel_error_mps2 = 0;      // measured - target, as supervision last judged it
+  double decel_error_mps2 = 0;      // measured - target, as supervision last judged it (its window's mean)
   double load_ratio = 1;            // the mass the loop brakes as over the load reading's
   double defended_mass_kg = 0;      // the static mass the adhesion limits are drawn for
   std::uint16_t failed_bogies = 0;  // bit b: bogie b failed until the next release

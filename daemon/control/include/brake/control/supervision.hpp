@@ -11,21 +11,32 @@
 namespace brake::control {
 
 // The train decelerating less (shortfall) or more (excess) than its target by
-// more than the margin for longer than the time, while watched: braking, past
-// the build-up and decel's switch-on, above the speed where deceleration can
-// be measured, no axle sliding. Clears after as long within the margin, and on release.
+// more than the margin, on average over the last `decel_time_s` it was
+// watched: braking, past the build-up and decel's switch-on, above the speed
+// where deceleration can be measured, no axle sliding. Judged on the window's
+// mean, not period by period: the measured deceleration of phonic wheels
+// scatters by some 0.05 m/s^2, and a train 0.2 short whose every few periods
+// read within the margin must not go unreported for a whole stop. Clears
+// once the mean has been within the margin for a window's time, and on release.
 class DecelSupervision {
  public:
-  DecelSupervision(const SupervisionConfig& config, double period_s) noexcept : c_(config), dt_(period_s) {}
+  DecelSupervision(const SupervisionConfig& config, double period_s) noexcept;
   void update(bool braking, bool watched, double target_mps2, double measured_mps2) noexcept;
   bool shortfall() const noexcept { return shortfall_; }
   bool excess() const noexcept { return excess_; }
-  double error_mps2() const noexcept { return error_; }  // measured - target, the last watched period
+  // Measured - target, the mean over the window as last judged (over what of it there is).
+  double error_mps2() const noexcept { return error_; }
 
  private:
+  // The window in blocks of watched periods: it moves on a twentieth of its time at a time.
+  static constexpr std::size_t kBlocks = 20;
   SupervisionConfig c_;
-  double dt_;
-  double below_s_ = 0, above_s_ = 0, within_s_ = 0;
+  std::size_t block_periods_;
+  std::array<double, kBlocks> block_sum_{};  // summed error of the last finished blocks
+  std::size_t blocks_ = 0, head_ = 0;        // finished blocks in the window, the oldest's slot
+  double open_sum_ = 0;                      // the block being filled
+  std::size_t open_periods_ = 0;
+  std::size_t within_blocks_ = 0;            // judged within the margin in a row
   bool shortfall_ = false, excess_ = false;
   double error_ = 0;
 };
