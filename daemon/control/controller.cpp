@@ -825,7 +825,9 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   // is judged by the mass alone (below).
   const double force_ratio = braking && target_decel_ > 0.3 ? decel / target_decel_ : 1.0;
   since_initiation_s_ = braking ? since_initiation_s_ + dt_ : 0.0;
-  const bool watched = braking && since_initiation_s_ >= config_.supervision.decel_from_s && speed_ok &&
+  const double watched_from_s = config_.supervision.decel_from_s +
+                               ((k.mode == Mode::decel || k.mode == Mode::pi) ? k.delay_s : 0.0);
+  const bool watched = braking && since_initiation_s_ >= watched_from_s && speed_ok &&
                        speed >= config_.supervision.min_speed_mps && !sliding;
   // The load is judged by the mass the loop implies, told from a gradient
   // (k from d): a downhill is no heavier train.

@@ -199,6 +199,31 @@ seeds = 200
   EXPECT_GT(short_runs, 20);  // the fleet's scatter makes nominal short often enough to tell
 }
 
+// From 25 km/h (a 9 s stop) on pads at 0.2 against the preset 0.35, crush
+// loaded: full pressure gives 0.93 of the 1.175 asked for, and the train
+// stops 40 % long in adaptive. Judged from the build-up, the shortfall is
+// reported; judged from the 6.5 s that decel's delay needs, the stop would
+// be over before a window was. Decel itself, uncorrected for its first 4 s,
+// is not judged in time (docs/control.md says so).
+TEST(Supervision, AShortStopTheBrakeCannotDeliverIsReportedInTheModesJudgedFromTheBuildUp) {
+  const auto s = bpl::parse_scenario(R"(name = "short-and-weak"
+[train]
+load = "AW3"
+initial_speed_kmh = 25
+[friction]
+constant = 0.2
+[command]
+mode = "service"
+)",
+                                     "short-and-weak.toml");
+  for (auto mode : {bc::Mode::nominal, bc::Mode::adaptive}) {
+    const auto r = run(s, mode);
+    EXPECT_GT(r.metrics.stop_distance_error_pct, 30) << bc::mode_name(mode);
+    EXPECT_LT(r.metrics.stop_time_s, 13) << bc::mode_name(mode);
+    EXPECT_TRUE(r.faults_raised & bp::fault_decel_shortfall) << bc::mode_name(mode);
+  }
+}
+
 // A bogie cut out from the start, a cylinder that starts leaking mid-brake:
 // the gateway fails the bogie, the others take its share, and the train stops
 // within 5 % of where it stops unfaulted. From 140 km/h full service asks

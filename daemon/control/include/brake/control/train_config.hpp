@@ -129,7 +129,7 @@ struct ControlConfig {
 struct SupervisionConfig {
   double decel_margin_mps2 = 0.15;   // decel_shortfall / decel_excess beyond this
   double decel_time_s = 2.0;         // for this long
-  double decel_from_s = 6.5;         // after initiation: the build-up and decel's switch-on (4 s + 2.5 s) are no faults
+  double decel_from_s = 2.5;         // after initiation (in decel and pi after their delay too): the build-up is no fault
   double min_speed_mps = 5 / 3.6;    // below, the last metres: deceleration is not measured well enough
   double bogie_band_pa = 50e3;       // a bogie this far from what its target should have given ...
   double bogie_time_s = 1.5;         // ... for this long has failed
