@@ -5,9 +5,12 @@
 
 namespace brake::control {
 
-DecelSupervision::DecelSupervision(const SupervisionConfig& config, double period_s) noexcept
-    : c_(config),
-      block_periods_(std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(config.decel_time_s / kBlocks / period_s)))) {}
+DecelSupervision::DecelSupervision(const SupervisionConfig& config, double period_s) noexcept : c_(config) {
+  const auto periods = static_cast<std::size_t>(std::max(1L, std::lround(config.decel_time_s / period_s)));
+  window_blocks_ = std::min(kMaxBlocks, periods);
+  block_periods_ = static_cast<std::size_t>(
+      std::max(1L, std::lround(static_cast<double>(periods) / static_cast<double>(window_blocks_))));
+}
 
 void DecelSupervision::update(bool braking, bool watched, double target_mps2, double measured_mps2) noexcept {
   if (!braking) {
@@ -21,18 +24,18 @@ void DecelSupervision::update(bool braking, bool watched, double target_mps2, do
   if (++open_periods_ < block_periods_) return;
   // A block is complete: it takes the oldest's place, and the window is judged.
   block_sum_[head_] = open_sum_;
-  head_ = (head_ + 1) % kBlocks;
-  blocks_ = std::min(blocks_ + 1, kBlocks);
+  head_ = (head_ + 1) % window_blocks_;
+  blocks_ = std::min(blocks_ + 1, window_blocks_);
   open_sum_ = 0;
   open_periods_ = 0;
   double sum = 0;
   for (std::size_t i = 0; i < blocks_; ++i) sum += block_sum_[i];
   error_ = sum / static_cast<double>(blocks_ * block_periods_);
-  if (blocks_ < kBlocks) return;  // not yet a whole window watched
+  if (blocks_ < window_blocks_) return;  // not yet a whole window watched
   if (error_ < -c_.decel_margin_mps2) shortfall_ = true;
   if (error_ > c_.decel_margin_mps2) excess_ = true;
   within_blocks_ = std::abs(error_) <= c_.decel_margin_mps2 ? within_blocks_ + 1 : 0;
-  if (within_blocks_ >= kBlocks) shortfall_ = excess_ = false;
+  if (within_blocks_ >= window_blocks_) shortfall_ = excess_ = false;
 }
 
 BogieSupervision::BogieSupervision(const SupervisionConfig& config, double period_s) noexcept

@@ -67,6 +67,17 @@ TEST(DecelSupervision, ATransientBeyondTheMarginIsJudgedByWhatItDoesToTheWindow)
   EXPECT_TRUE(s.excess());
 }
 
+// A window shorter than twenty periods moves one period at a time: it is as long as configured.
+TEST(DecelSupervision, AWindowOfAFewPeriodsIsAsLongAsConfigured) {
+  bc::SupervisionConfig c;
+  c.decel_time_s = 0.05;
+  bc::DecelSupervision s(c, kDt);
+  for (int k = 0; k < 4; ++k) s.update(true, true, 1.0, 0.8);
+  EXPECT_FALSE(s.shortfall());
+  s.update(true, true, 1.0, 0.8);
+  EXPECT_TRUE(s.shortfall());
+}
+
 namespace {
 
 // A bogie that works: its pressure follows the target 0.3 s late with a 0.45 s

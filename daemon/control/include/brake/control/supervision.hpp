@@ -28,11 +28,12 @@ class DecelSupervision {
   double error_mps2() const noexcept { return error_; }
 
  private:
-  // The window in blocks of watched periods: it moves on a twentieth of its time at a time.
-  static constexpr std::size_t kBlocks = 20;
+  // The window in blocks of watched periods: it moves on a twentieth of its
+  // time at a time (a window of fewer periods, one period at a time).
+  static constexpr std::size_t kMaxBlocks = 20;
   SupervisionConfig c_;
-  std::size_t block_periods_;
-  std::array<double, kBlocks> block_sum_{};  // summed error of the last finished blocks
+  std::size_t window_blocks_ = kMaxBlocks, block_periods_ = 1;
+  std::array<double, kMaxBlocks> block_sum_{};  // summed error of the last finished blocks
   std::size_t blocks_ = 0, head_ = 0;        // finished blocks in the window, the oldest's slot
   double open_sum_ = 0;                      // the block being filled
   std::size_t open_periods_ = 0;
