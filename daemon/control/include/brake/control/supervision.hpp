@@ -12,8 +12,8 @@ namespace brake::control {
 
 // The train decelerating less (shortfall) or more (excess) than its target by
 // more than the margin, on average over the last `decel_time_s` it was
-// watched: braking, past the build-up and decel's switch-on, above the speed
-// where deceleration can be measured, no axle sliding. Judged on the window's
+// watched: braking, past the build-up (and the delay of decel and pi), above
+// the speed where deceleration can be measured, no axle sliding. Judged on the window's
 // mean, not period by period: the measured deceleration of phonic wheels
 // scatters by some 0.05 m/s^2, and a train 0.2 short whose every few periods
 // read within the margin must not go unreported for a whole stop. Clears

@@ -128,7 +128,7 @@ struct ControlConfig {
 // What the gateway watches around the control (supervision.hpp).
 struct SupervisionConfig {
   double decel_margin_mps2 = 0.15;   // decel_shortfall / decel_excess beyond this
-  double decel_time_s = 2.0;         // for this long
+  double decel_time_s = 2.0;         // on average over this long
   double decel_from_s = 2.5;         // after initiation (in decel and pi after their delay too): the build-up is no fault
   double min_speed_mps = 5 / 3.6;    // below, the last metres: deceleration is not measured well enough
   double bogie_band_pa = 50e3;       // a bogie this far from what its target should have given ...
