@@ -220,3 +220,28 @@ TEST(TrueTrain, OnASlowStopWornWheelsAndPhonicDipsDoNotHoldTheCorrectionOff) {
     EXPECT_NEAR(worn.avg_decel_diff, alike.avg_decel_diff, 0.01) << seed;
   }
 }
+
+// The PI reference's proportional term passes the measured deceleration's
+// scatter (phonic wheels: some 0.05 m/s^2) to the bogie targets. At kp = 0.5
+// that moved every bogie by several kPa, past its hold band, all the time:
+// on the healthy fleet 5.2 times nominal's valve actions (p50 1,854 against
+// 359) for a max from 8 s better by 0.004. At 0.1 it is 1.4 times.
+TEST(RealTrain, ThePiReferenceDoesNotPassThePhonicWheelsScatterToTheValves) {
+  // The first 20 trains of the shipped healthy fleet.
+  auto c = bpl::load_campaign(BRAKE_SOURCE_DIR "/plant/campaigns/fleet-healthy.toml", kScenarios, {});
+  c.modes = {bc::Mode::nominal, bc::Mode::pi};
+  c.seeds.resize(20);
+  const auto results = bpl::run_campaign(c, {}, 2);
+  double nominal = 0, pi = 0;
+  for (std::size_t i = 0; i < c.runs(); ++i) {
+    const auto& m = results[i].metrics;
+    if (c.run(i).mode != bc::Mode::pi) {
+      nominal += m.valve_actions;
+      continue;
+    }
+    pi += m.valve_actions;
+    EXPECT_LE(std::abs(m.avg_decel_diff), 0.12) << c.run(i).seed;
+  }
+  std::cout << "valve actions over 20 fleet trains: pi " << pi << ", nominal " << nominal << "\n";
+  EXPECT_LT(pi, 1.6 * nominal);
+}

@@ -171,18 +171,10 @@ TEST(Supervision, DecelModeRaisesNoShortfallOrExcessOnThePapersRowsNominalRaises
 // short, 29 % long). The adaptive mode brakes the same trains on target: no
 // shortfall there is a false alarm.
 TEST(Supervision, EveryFleetTrainThatBrakesShortBeyondTheMarginIsReportedNoneThatBrakesOnTarget) {
-  const auto c = bpl::parse_campaign(R"(name = "fleet-supervision"
-scenarios = ["fleet-train.toml"]
-modes = ["nominal", "adaptive"]
-seeds = 200
-[random]
-"track.gradient_per_mille" = [-30, 30]
-[grid]
-"variation.cut_out_at_s" = [0]
-"variation.ed_trip_at_s" = [0]
-"variation.pressure_sensor_stuck_kpa" = [0]
-)",
-                                     BRAKE_SOURCE_DIR "/plant/campaigns/fleet-supervision.toml", kScenarios, {});
+  // The first 200 trains of the shipped healthy fleet.
+  auto c = bpl::load_campaign(BRAKE_SOURCE_DIR "/plant/campaigns/fleet-healthy.toml", kScenarios, {});
+  c.modes = {bc::Mode::nominal, bc::Mode::adaptive};
+  c.seeds.resize(200);
   const auto results = bpl::run_campaign(c, {}, 2);
   int short_runs = 0;
   for (std::size_t i = 0; i < c.runs(); ++i) {

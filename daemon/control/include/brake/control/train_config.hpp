@@ -116,7 +116,8 @@ struct ControlConfig {
   double adaptive_trim_limit_mps2 = 0.05;
   double adaptive_trim_time_s = 4.0;
   // The PI deceleration-feedback reference (Nankyo et al., the paper's [6-8]).
-  double pi_kp = 0.5;
+  // A small proportional gain: the measured deceleration scatters (phonic wheels), and kp passes it to the valves.
+  double pi_kp = 0.1;
   double pi_ki = 0.4;               // 1/s
   double pi_limit_mps2 = 1.0;       // bound of the PI correction (anti-windup clamp)
   // Measured deceleration and reference speed.
