@@ -84,10 +84,20 @@ void BogieSupervision::update(bool braking, std::size_t bogies, const std::array
     // Beyond the band for the time fails it; a bogie many bands off (cut out,
     // a burst hose) sooner, in proportion: at twice the band the time, at seven a sixth of it.
     const double off = std::abs(measured_pa[b] - expected_[b]);
-    off_s_[b] = off > c_.bogie_band_pa ? off_s_[b] + dt_ * std::max(1.0, off / c_.bogie_band_pa - 1) : 0;
+    // A bogie that closes on its model is following, only slower than it:
+    // on a step (an emergency) a pilot that fills towards the reservoir
+    // takes longer than the model's lag, and a slow cylinder more so.
+    auto& past = past_off_[b][converge_head_];
+    const bool closing = off < past - kClosingPa;
+    past = off;
+    if (off <= c_.bogie_band_pa)
+      off_s_[b] = 0;
+    else if (!closing)
+      off_s_[b] += dt_ * std::max(1.0, off / c_.bogie_band_pa - 1);
     if (off_s_[b] >= c_.bogie_time_s) failed_[b] = true;
   }
   head_ = (head_ + 1) % kDelaySlots;
+  converge_head_ = (converge_head_ + 1) % kConvergeSlots;
 }
 
 void LoadPlausibility::update(bool watched, bool standstill, double implied_over_reading) noexcept {

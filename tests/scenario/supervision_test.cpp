@@ -191,6 +191,26 @@ TEST(Supervision, EveryFleetTrainThatBrakesShortBeyondTheMarginIsReportedNoneTha
   EXPECT_GT(short_runs, 20);  // the fleet's scatter makes nominal short often enough to tell
 }
 
+// In emergency the targets step: the bogie units fill their pilots towards
+// the reservoir, slower than the supervision's model of a cylinder. Judged
+// by the distance to the model alone, 145 of 300 healthy fleet trains had a
+// bogie failed (and a DTC stored) in emergency; a bogie that closes on the
+// model is following, and none is failed.
+TEST(Supervision, InEmergencyNoHealthyFleetTrainHasABogieFailed) {
+  auto c = bpl::load_campaign(BRAKE_SOURCE_DIR "/plant/campaigns/fleet-healthy.toml", kScenarios, {});
+  c.modes = {bc::Mode::decel};
+  c.seeds.resize(60);
+  bpl::Campaign::GridParameter emergency;
+  emergency.key = "command.mode";
+  emergency.values.push_back(std::make_unique<toml::value<std::string>>("emergency"));
+  c.grid.push_back(std::move(emergency));
+  const auto results = bpl::run_campaign(c, {}, 2);
+  for (std::size_t i = 0; i < c.runs(); ++i) {
+    EXPECT_TRUE(results[i].metrics.stopped) << "seed " << c.run(i).seed;
+    EXPECT_EQ(results[i].bogies_failed, 0u) << "seed " << c.run(i).seed;
+  }
+}
+
 // From 25 km/h (a 9 s stop) on pads at 0.2 against the preset 0.35, crush
 // loaded: full pressure gives 0.93 of the 1.175 asked for, and the train
 // stops 40 % long in adaptive. Judged from the build-up, the shortfall is

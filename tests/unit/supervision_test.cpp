@@ -118,6 +118,39 @@ TEST(BogieSupervision, ABogieThatFollowsThroughAStepAndARampIsNeverFailed) {
   }
 }
 
+// An emergency step: the bench's bogie unit fills its pilot towards the
+// reservoir (900 kPa, 1 s) and the cylinder follows it 0.3 s later through
+// 0.45 s, here 1.2 times slower than that (the fleet's scatter is 0.2). Its
+// pressure trails the model's by more than 120 kPa, but closes on it: no
+// fault. (Judged by the distance alone it was failed after 1.05 s, as 145 of
+// 300 healthy fleet trains had a bogie failed in emergency.) A cut-out bogie
+// on the same step does not close, and is failed within a second.
+TEST(BogieSupervision, ASlowFillThatClosesOnTheModelIsNoFaultACutOutOnTheSameStepIs) {
+  Bogies b;
+  constexpr double kSlow = 1.2;
+  double pilot = 0, cylinder = 0;
+  std::array<double, 30> delay{};
+  double cut_out_failed_at = -1, worst_trail = 0;
+  for (int k = 0; k < periods(6); ++k) {
+    const double t = k * kDt;
+    const double target = 470e3;
+    if (pilot < target) pilot = std::min(target, pilot + (900e3 - pilot) * (1 - std::exp(-kDt / (1.0 * kSlow))));
+    const double delayed = delay[static_cast<std::size_t>(k) % delay.size()];
+    delay[static_cast<std::size_t>(k) % delay.size()] = pilot;
+    cylinder += (delayed - cylinder) * (1 - std::exp(-kDt / (0.45 * kSlow)));
+    b.target.fill(target);
+    b.measured.fill(cylinder);
+    b.measured[1] = 0;  // cut out
+    b.update();
+    worst_trail = std::max(worst_trail, b.s.expected_pa(0) - cylinder);
+    ASSERT_FALSE(b.s.failed()[0]) << "at " << t << " s";
+    if (cut_out_failed_at < 0 && b.s.failed()[1]) cut_out_failed_at = t;
+  }
+  EXPECT_GT(worst_trail, 120e3);  // far beyond the 50 kPa band
+  EXPECT_GT(cut_out_failed_at, 0);
+  EXPECT_LT(cut_out_failed_at, 1.0);
+}
+
 TEST(BogieSupervision, ACutOutALeakAndABackupAreFailedWsPDumpsAreNot) {
   Bogies b;
   Cylinder cylinders[4];

@@ -47,6 +47,8 @@ class DecelSupervision {
 // time and lag) for longer than the time, outside WSP activity, or that
 // reports its local backup for that time, is failed until the next release. Far beyond
 // the band the time shortens in proportion: n bands off, a (n - 1)th of it.
+// While it closes on the model (by 5 kPa in 0.1 s) the time stands still: a
+// slow fill that arrives is no fault, a cut-out or a leak does not close.
 // A reading back after longer than the dead time restarts the model from it.
 class BogieSupervision {
  public:
@@ -71,6 +73,11 @@ class BogieSupervision {
   std::size_t head_ = 0;
   std::array<double, kMaxBogies> expected_{}, off_s_{};
   std::array<double, kMaxBogies> unread_s_{};  // how long without a reading
+  // Closing: the distance to the model this many periods ago was larger by this.
+  static constexpr std::size_t kConvergeSlots = 10;
+  static constexpr double kClosingPa = 5e3;
+  std::array<std::array<double, kConvergeSlots>, kMaxBogies> past_off_{};
+  std::size_t converge_head_ = 0;
   std::bitset<kMaxBogies> failed_;
 };
 
