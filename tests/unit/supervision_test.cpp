@@ -83,6 +83,7 @@ namespace {
 // A bogie that works: its pressure follows the target 0.3 s late with a 0.45 s
 // lag (the bench's valves), within the hold band and with transducer noise.
 struct Cylinder {
+  double lag_s = 0.45;
   double pressure = 0;
   std::array<double, 30> delay{};
   std::size_t head = 0;
@@ -90,7 +91,7 @@ struct Cylinder {
     const double delayed = delay[head];
     delay[head] = target;
     head = (head + 1) % delay.size();
-    pressure += (delayed - pressure) * (1 - std::exp(-kDt / 0.45));
+    pressure += (delayed - pressure) * (1 - std::exp(-kDt / lag_s));
     return pressure + 1.5e3 * std::sin(0.7 * k) + 8e3;  // noise, and 8 kPa held off in the hold band
   }
 };
@@ -122,27 +123,24 @@ TEST(BogieSupervision, ABogieThatFollowsThroughAStepAndARampIsNeverFailed) {
 // reservoir (900 kPa, 1 s) and the cylinder follows it 0.3 s later through
 // 0.45 s, here 1.2 times slower than that (the fleet's scatter is 0.2). Its
 // pressure trails the model's by more than 120 kPa, but closes on it: no
-// fault. (Judged by the distance alone it was failed after 1.05 s, as 145 of
+// fault. (Judged by the distance alone it was failed after 1.12 s, as 145 of
 // 300 healthy fleet trains had a bogie failed in emergency.) A cut-out bogie
 // on the same step does not close, and is failed within a second.
 TEST(BogieSupervision, ASlowFillThatClosesOnTheModelIsNoFaultACutOutOnTheSameStepIs) {
   Bogies b;
   constexpr double kSlow = 1.2;
-  double pilot = 0, cylinder = 0;
-  std::array<double, 30> delay{};
+  double pilot = 0;
+  Cylinder cylinder{.lag_s = 0.45 * kSlow};
   double cut_out_failed_at = -1, worst_trail = 0;
   for (int k = 0; k < periods(6); ++k) {
     const double t = k * kDt;
     const double target = 470e3;
     if (pilot < target) pilot = std::min(target, pilot + (900e3 - pilot) * (1 - std::exp(-kDt / (1.0 * kSlow))));
-    const double delayed = delay[static_cast<std::size_t>(k) % delay.size()];
-    delay[static_cast<std::size_t>(k) % delay.size()] = pilot;
-    cylinder += (delayed - cylinder) * (1 - std::exp(-kDt / (0.45 * kSlow)));
     b.target.fill(target);
-    b.measured.fill(cylinder);
+    b.measured.fill(cylinder.step(pilot, k));
     b.measured[1] = 0;  // cut out
     b.update();
-    worst_trail = std::max(worst_trail, b.s.expected_pa(0) - cylinder);
+    worst_trail = std::max(worst_trail, b.s.expected_pa(0) - b.measured[0]);
     ASSERT_FALSE(b.s.failed()[0]) << "at " << t << " s";
     if (cut_out_failed_at < 0 && b.s.failed()[1]) cut_out_failed_at = t;
   }
