@@ -66,6 +66,8 @@ constexpr NumberKey<control::BrakeEquipment> kBrakeNumbers[] = {
     {"brake.preset_friction_motor", &control::BrakeEquipment::preset_friction_motor},
     {"brake.preset_friction_trailer", &control::BrakeEquipment::preset_friction_trailer}};
 constexpr NumberKey<control::SupervisionConfig> kSupervisionNumbers[] = {
+    {"supervision.decel_margin_ratio", &control::SupervisionConfig::decel_margin_ratio},
+    {"supervision.decel_margin_min_mps2", &control::SupervisionConfig::decel_margin_min_mps2},
     {"supervision.decel_margin_mps2", &control::SupervisionConfig::decel_margin_mps2},
     {"supervision.decel_time_s", &control::SupervisionConfig::decel_time_s},
     {"supervision.decel_from_s", &control::SupervisionConfig::decel_from_s},

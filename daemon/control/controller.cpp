@@ -339,10 +339,11 @@ double Controller::pi_correction(bool braking, bool sliding, double target, doub
 }
 
 // The watchers of supervision.hpp, fed with this period's inputs and last period's targets.
-void Controller::supervise(const Inputs& in, bool braking, bool watched, double mass_ratio) noexcept {
+void Controller::supervise(const Inputs& in, bool braking, bool watched, bool corrected_watched,
+                           double mass_ratio) noexcept {
   const auto& t = config_.train;
   auto& faults = out_.status.faults;
-  decel_supervision_.update(braking, watched, target_decel_, reference_.decel_mps2());
+  decel_supervision_.update(braking, watched, corrected_watched, target_decel_, reference_.decel_mps2());
   std::array<double, kMaxBogies> measured{};
   std::bitset<kMaxBogies> have, wsp, backup;
   for (std::size_t b = 0; b < t.bogie_count(); ++b) {
@@ -359,9 +360,9 @@ void Controller::supervise(const Inputs& in, bool braking, bool watched, double 
   // The loop's force is no measure of the mass while the train falls short
   // of its target on rail that has slid in this application: it asks for
   // more in vain. (Short with no slide, the reading may well be what is wrong.)
-  const bool short_on_poor_rail = since_slide_s_ < since_initiation_s_ &&
-                                  reference_.decel_mps2() < target_decel_ - config_.supervision.decel_margin_mps2;
-  load_plausibility_.update(watched && !short_on_poor_rail && config_.control.mode != Mode::nominal &&
+  const double margin = config_.supervision.decel_margin_at(target_decel_);
+  const bool short_on_poor_rail = since_slide_s_ < since_initiation_s_ && reference_.decel_mps2() < target_decel_ - margin;
+  load_plausibility_.update(corrected_watched && !short_on_poor_rail && config_.control.mode != Mode::nominal &&
                                 braking_time_s_ >= config_.control.delay_s,
                             !braking || reference_.speed_mps() < 0.1, mass_ratio);
   faults.decel_shortfall = decel_supervision_.shortfall();
@@ -825,16 +826,18 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   // is judged by the mass alone (below).
   const double force_ratio = braking && target_decel_ > 0.3 ? decel / target_decel_ : 1.0;
   since_initiation_s_ = braking ? since_initiation_s_ + dt_ : 0.0;
-  const double watched_from_s = config_.supervision.decel_from_s +
-                               ((k.mode == Mode::decel || k.mode == Mode::pi) ? k.delay_s : 0.0);
-  const bool watched = braking && since_initiation_s_ >= watched_from_s && speed_ok &&
+  // Watched from the build-up; the correction of decel and pi once it has
+  // reached the rail after their delay (what they do in it is by design).
+  const bool watched = braking && since_initiation_s_ >= config_.supervision.decel_from_s && speed_ok &&
                        speed >= config_.supervision.min_speed_mps && !sliding;
+  const bool corrected = since_initiation_s_ >= config_.supervision.decel_from_s +
+                                                    ((k.mode == Mode::decel || k.mode == Mode::pi) ? k.delay_s : 0.0);
   // The load is judged by the mass the loop implies, told from a gradient
   // (k from d): a downhill is no heavier train.
   const double mass_ratio = k.mode == Mode::adaptive
                                 ? adaptive_mass_ratio_
                                 : implied_mass_ratio(braking && !emergency, usable, sliding, u, ed_u, span_s);
-  supervise(in, braking, watched, finite_or(mass_ratio, 1.0));
+  supervise(in, braking, watched, watched && corrected, finite_or(mass_ratio, 1.0));
   hold(in, braking, speed, speed_ok, u - ed_u, m);
   blend(in, braking, force, m, force_ratio, speed, speed_ok);
 

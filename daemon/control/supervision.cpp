@@ -12,29 +12,38 @@ DecelSupervision::DecelSupervision(const SupervisionConfig& config, double perio
       std::max(1L, std::lround(static_cast<double>(periods) / static_cast<double>(window_blocks_))));
 }
 
-void DecelSupervision::update(bool braking, bool watched, double target_mps2, double measured_mps2) noexcept {
+void DecelSupervision::update(bool braking, bool watched, bool excess_watched, double target_mps2,
+                              double measured_mps2) noexcept {
   if (!braking) {
-    blocks_ = head_ = open_periods_ = within_blocks_ = 0;
-    open_sum_ = error_ = 0;
+    blocks_ = head_ = open_periods_ = within_blocks_ = excess_periods_ = 0;
+    open_sum_ = open_target_sum_ = error_ = 0;
     shortfall_ = excess_ = false;
     return;
   }
   if (!watched) return;  // hold what was found: a slide or the last metres say nothing new
+  excess_periods_ = excess_watched ? excess_periods_ + 1 : 0;
   open_sum_ += measured_mps2 - target_mps2;
+  open_target_sum_ += target_mps2;
   if (++open_periods_ < block_periods_) return;
   // A block is complete: it takes the oldest's place, and the window is judged.
   block_sum_[head_] = open_sum_;
+  block_target_sum_[head_] = open_target_sum_;
   head_ = (head_ + 1) % window_blocks_;
   blocks_ = std::min(blocks_ + 1, window_blocks_);
-  open_sum_ = 0;
+  open_sum_ = open_target_sum_ = 0;
   open_periods_ = 0;
-  double sum = 0;
-  for (std::size_t i = 0; i < blocks_; ++i) sum += block_sum_[i];
-  error_ = sum / static_cast<double>(blocks_ * block_periods_);
+  double sum = 0, target_sum = 0;
+  for (std::size_t i = 0; i < blocks_; ++i) {
+    sum += block_sum_[i];
+    target_sum += block_target_sum_[i];
+  }
+  const auto periods = static_cast<double>(blocks_ * block_periods_);
+  error_ = sum / periods;
+  const double margin = c_.decel_margin_at(target_sum / periods);
   if (blocks_ < window_blocks_) return;  // not yet a whole window watched
-  if (error_ < -c_.decel_margin_mps2) shortfall_ = true;
-  if (error_ > c_.decel_margin_mps2) excess_ = true;
-  within_blocks_ = std::abs(error_) <= c_.decel_margin_mps2 ? within_blocks_ + 1 : 0;
+  if (error_ < -margin) shortfall_ = true;
+  if (error_ > margin && excess_periods_ >= blocks_ * block_periods_) excess_ = true;
+  within_blocks_ = std::abs(error_) <= margin ? within_blocks_ + 1 : 0;
   if (within_blocks_ >= window_blocks_) shortfall_ = excess_ = false;
 }
 

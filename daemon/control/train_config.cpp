@@ -128,6 +128,9 @@ std::vector<std::string> validate(const Config& config) {
           "above the emergency deceleration");
   require(k.reference_accel_limit_mps2 > 0, "control.reference_accel_limit_mps2", "positive");
   const auto& v = config.supervision;
+  require(v.decel_margin_ratio > 0 && v.decel_margin_ratio <= 1, "supervision.decel_margin_ratio", "in (0, 1]");
+  require(v.decel_margin_min_mps2 > 0 && v.decel_margin_min_mps2 <= v.decel_margin_mps2,
+          "supervision.decel_margin_min_mps2", "positive, at most supervision.decel_margin_mps2");
   require(v.decel_margin_mps2 > 0 && v.decel_margin_mps2 <= 1, "supervision.decel_margin_mps2", "in (0, 1] m/s^2");
   require(v.decel_time_s > 0 && v.decel_time_s <= 30, "supervision.decel_time_s", "in (0, 30] s");
   require(v.decel_from_s >= 0 && v.decel_from_s <= 60, "supervision.decel_from_s", "0 to 60 s");

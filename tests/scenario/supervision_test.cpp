@@ -61,10 +61,29 @@ bool deliverable(const bpl::Scenario& s) {
   return true;
 }
 
+// The mean error of the first window the supervision watches (2.5-4.5 s:
+// after the build-up, for its 2 s), and the margin at its mean target.
+struct Window {
+  double error_mps2, margin_mps2;
+};
+Window first_window(const bpl::RunResult& r) {
+  const bc::SupervisionConfig c;
+  double error = 0, target = 0;
+  int n = 0;
+  for (const auto& p : r.trace) {
+    if (p.time_s < c.decel_from_s || p.time_s >= c.decel_from_s + c.decel_time_s) continue;
+    error += p.decel_mps2 - p.target_decel_mps2;
+    target += p.target_decel_mps2;
+    ++n;
+  }
+  return {error / n, c.decel_margin_at(target / n)};
+}
+
 // Every deliverable combination of the family, run in `mode`; the worst |avg| and |max|.
 struct Worst {
   int runs = 0;
   double avg = 0, max = 0;
+  int reported_short = 0;
 };
 
 Worst under_braking_family(bc::Mode mode, double avg_bound) {
@@ -77,16 +96,29 @@ Worst under_braking_family(bc::Mode mode, double avg_bound) {
           const auto s = bpl::parse_scenario(text(e), "under.toml");
           if (!deliverable(s)) continue;
           ++w.runs;
-          const auto d = run(s, mode);
+          const auto d = bpl::run_lockstep(s, mode, {}, true);
           const auto& m = d.metrics;
           EXPECT_TRUE(m.stopped) << text(e);
           EXPECT_LE(std::abs(m.avg_decel_diff), avg_bound) << text(e);
           EXPECT_LE(std::abs(m.max_inst_decel_diff), 0.12) << text(e);
-          EXPECT_FALSE(d.faults_raised & bp::fault_decel_shortfall) << text(e);
+          // A train short in decel's delay is short: reported where the first
+          // window watched is beyond the margin (by 0.01 either way: the
+          // gateway measures, the trace is the model's truth). The adaptive
+          // mode corrects from the build-up and is short in none.
+          const bool short_reported = d.faults_raised & bp::fault_decel_shortfall;
+          const auto [error, margin] = first_window(d);
+          if (mode == bc::Mode::adaptive || error > -margin + 0.01) {
+            EXPECT_FALSE(short_reported) << error << "\n" << text(e);
+          }
+          if (mode == bc::Mode::decel && error < -margin - 0.01) {
+            EXPECT_TRUE(short_reported) << error << "\n" << text(e);
+          }
+          w.reported_short += short_reported;
           w.avg = std::max(w.avg, std::abs(m.avg_decel_diff));
           w.max = std::max(w.max, std::abs(m.max_inst_decel_diff));
         }
-  std::cout << w.runs << " deliverable combinations of 108; worst |avg| " << w.avg << ", worst |max| " << w.max << "\n";
+  std::cout << w.runs << " deliverable combinations of 108; worst |avg| " << w.avg << ", worst |max| " << w.max
+            << "; reported short: " << w.reported_short << "\n";
   EXPECT_GT(w.runs, 40);  // the family is not emptied by the feasibility test
   return w;
 }
@@ -214,10 +246,9 @@ TEST(Supervision, InEmergencyNoHealthyFleetTrainHasABogieFailed) {
 // From 25 km/h (a 9 s stop) on pads at 0.2 against the preset 0.35, crush
 // loaded: full pressure gives 0.93 of the 1.175 asked for, and the train
 // stops 40 % long in adaptive. Judged from the build-up, the shortfall is
-// reported; judged from the 6.5 s that decel's delay needs, the stop would
-// be over before a window was. Decel itself, uncorrected for its first 4 s,
-// is not judged in time (docs/control.md says so).
-TEST(Supervision, AShortStopTheBrakeCannotDeliverIsReportedInTheModesJudgedFromTheBuildUp) {
+// reported in every mode; judged from the 6.5 s that decel's delay needs, the
+// stop would be over before a window was.
+TEST(Supervision, AShortStopTheBrakeCannotDeliverIsReportedInEveryMode) {
   const auto s = bpl::parse_scenario(R"(name = "short-and-weak"
 [train]
 load = "AW3"
@@ -228,12 +259,61 @@ constant = 0.2
 mode = "service"
 )",
                                      "short-and-weak.toml");
-  for (auto mode : {bc::Mode::nominal, bc::Mode::adaptive}) {
+  for (auto mode : {bc::Mode::nominal, bc::Mode::decel, bc::Mode::pi, bc::Mode::adaptive}) {
     const auto r = run(s, mode);
     EXPECT_GT(r.metrics.stop_distance_error_pct, 30) << bc::mode_name(mode);
     EXPECT_LT(r.metrics.stop_time_s, 13) << bc::mode_name(mode);
     EXPECT_TRUE(r.faults_raised & bp::fault_decel_shortfall) << bc::mode_name(mode);
   }
+}
+
+// From 42 km/h on 32 per mille down, decel and pi brake 0.3 short for their
+// uncorrected 4 s and stop a quarter long: the train is told. The adaptive
+// mode corrects from the build-up and stops 7 % long, short for none of its windows.
+TEST(Supervision, ATrainShortInTheDelayOfDecelAndPiIsReported) {
+  const auto s = bpl::parse_scenario(R"(name = "short-downhill"
+[train]
+load = "AW2"
+initial_speed_kmh = 42
+ed_enabled = true
+[track]
+gradient_per_mille = -32
+[command]
+mode = "service"
+)",
+                                     "short-downhill.toml");
+  for (auto mode : {bc::Mode::decel, bc::Mode::pi}) {
+    const auto r = run(s, mode);
+    EXPECT_GT(r.metrics.stop_distance_error_pct, 20) << bc::mode_name(mode);
+    EXPECT_TRUE(r.faults_raised & bp::fault_decel_shortfall) << bc::mode_name(mode);
+  }
+  const auto a = run(s, bc::Mode::adaptive);
+  EXPECT_LT(a.metrics.stop_distance_error_pct, 10);
+  EXPECT_FALSE(a.faults_raised & bp::fault_decel_shortfall);
+}
+
+// At a part of full service the margin is a fifth of the target. Nominal
+// leaves a 14 per mille downhill uncorrected: 0.11 short of 0.35 m/s^2 on
+// average, a stop 32 % long, and within an absolute 0.15 it went unreported.
+TEST(Supervision, AShortfallAtAPartOfFullServiceIsJudgedAgainstItsTarget) {
+  const auto s = bpl::parse_scenario(R"(name = "part-service-downhill"
+[train]
+load = "AW2"
+initial_speed_kmh = 60
+ed_enabled = true
+[track]
+gradient_per_mille = -14
+[command]
+mode = "service"
+level = 35
+)",
+                                     "part-service-downhill.toml");
+  const auto n = run(s, bc::Mode::nominal);
+  EXPECT_GT(n.metrics.stop_distance_error_pct, 25);
+  EXPECT_TRUE(n.faults_raised & bp::fault_decel_shortfall);
+  const auto a = run(s, bc::Mode::adaptive);
+  EXPECT_LT(std::abs(a.metrics.stop_distance_error_pct), 10);
+  EXPECT_FALSE(a.faults_raised & (bp::fault_decel_shortfall | bp::fault_decel_excess));
 }
 
 // A bogie cut out from the start, a cylinder that starts leaking mid-brake:

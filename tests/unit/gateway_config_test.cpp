@@ -75,6 +75,8 @@ emergency_decel_mps2 = 1.3
 jerk_limit_mps3 = 1.1
 design_adhesion = 0.17
 [supervision]
+decel_margin_ratio = 0.25
+decel_margin_min_mps2 = 0.06
 decel_margin_mps2 = 0.16
 decel_time_s = 2.1
 decel_from_s = 6.1
@@ -109,7 +111,8 @@ rollback_kmh = 0.2
     EXPECT_DOUBLE_EQ(train[i].first, train[i].second) << "key #" << i + 1 << " of [brake], [curves], [limits]";
   const auto& v = g.control.supervision;
   const std::pair<double, double> supervision[] = {
-      {v.decel_margin_mps2, 0.16}, {v.decel_time_s, 2.1},        {v.decel_from_s, 6.1},
+      {v.decel_margin_ratio, 0.25}, {v.decel_margin_min_mps2, 0.06}, {v.decel_margin_mps2, 0.16},
+      {v.decel_time_s, 2.1},       {v.decel_from_s, 6.1},
       {v.min_speed_mps, 1.5},      {v.bogie_band_pa, 51e3},      {v.bogie_time_s, 1.6},
       {v.cylinder_dead_time_s, 0.31}, {v.cylinder_tau_s, 0.51},  {v.load_margin, 0.26},
       {v.load_time_s, 3.1},        {v.load_limit_margin, 0.11}};
@@ -142,6 +145,8 @@ TEST(GatewayConfig, ErrorsNameFileLineAndKey) {
             "gw.toml:2: control.adaptive_slide_recovery_mps3: 0 to 10 m/s^3");
   EXPECT_EQ(error_of("[control]\nslide_hold_s = 1.0\nadaptive_creep_release_s = 0.5\n"),
             "gw.toml:3: control.adaptive_creep_release_s: control.slide_hold_s to 60 s");
+  EXPECT_EQ(error_of("[supervision]\ndecel_margin_min_mps2 = 0.2\n"),
+            "gw.toml:2: supervision.decel_margin_min_mps2: positive, at most supervision.decel_margin_mps2");
   EXPECT_EQ(error_of("[[train.cars]]\ntare_mass_kg = 30000\n"), "gw.toml:1: train.cars: car 1 needs motor = true|false");
   EXPECT_EQ(error_of("[[train.cars]]\nmotor = true\nwheels = 4\n"), "gw.toml:3: train.cars[0].wheels: unknown key");
   EXPECT_EQ(error_of("[load]\nair_spring_aw0_kpa = 600\n"),

@@ -20,27 +20,27 @@ int periods(double seconds) { return static_cast<int>(std::lround(seconds / kDt)
 TEST(DecelSupervision, AShortfallIsRaisedWhenTheMeanOverItsTimeIsBeyondTheMarginAndClearsAfterAsLongWithin) {
   const bc::SupervisionConfig c;  // 0.15 m/s^2 on average over 2 s
   bc::DecelSupervision s(c, kDt);
-  for (int k = 0; k < periods(1.9); ++k) s.update(true, true, 1.0, 0.8);
+  for (int k = 0; k < periods(1.9); ++k) s.update(true, true, true, 1.0, 0.8);
   EXPECT_FALSE(s.shortfall());
-  for (int k = 0; k < periods(0.2); ++k) s.update(true, true, 1.0, 0.8);
+  for (int k = 0; k < periods(0.2); ++k) s.update(true, true, true, 1.0, 0.8);
   EXPECT_TRUE(s.shortfall());
   EXPECT_FALSE(s.excess());
   EXPECT_NEAR(s.error_mps2(), -0.2, 1e-12);
   // Not watched (a slide, the last metres): what was found holds.
-  for (int k = 0; k < periods(5); ++k) s.update(true, false, 1.0, 1.0);
+  for (int k = 0; k < periods(5); ++k) s.update(true, false, false, 1.0, 1.0);
   EXPECT_TRUE(s.shortfall());
   // Back to 0.05 short: the mean is within the margin after 0.7 s, and has
   // been for the supervision's time 1.9 s later.
-  for (int k = 0; k < periods(2.5); ++k) s.update(true, true, 1.0, 0.95);
+  for (int k = 0; k < periods(2.5); ++k) s.update(true, true, true, 1.0, 0.95);
   EXPECT_TRUE(s.shortfall());
-  for (int k = 0; k < periods(0.2); ++k) s.update(true, true, 1.0, 0.95);
+  for (int k = 0; k < periods(0.2); ++k) s.update(true, true, true, 1.0, 0.95);
   EXPECT_FALSE(s.shortfall());
   // Release clears everything, the window too.
-  for (int k = 0; k < periods(2.1); ++k) s.update(true, true, 1.0, 1.2);
+  for (int k = 0; k < periods(2.1); ++k) s.update(true, true, true, 1.0, 1.2);
   EXPECT_TRUE(s.excess());
-  s.update(false, false, 0, 0);
+  s.update(false, false, false, 0, 0);
   EXPECT_FALSE(s.excess());
-  for (int k = 0; k < periods(1.9); ++k) s.update(true, true, 1.0, 1.2);
+  for (int k = 0; k < periods(1.9); ++k) s.update(true, true, true, 1.0, 1.2);
   EXPECT_FALSE(s.excess());
 }
 
@@ -49,7 +49,7 @@ TEST(DecelSupervision, AShortfallIsRaisedWhenTheMeanOverItsTimeIsBeyondTheMargin
 // all the same (judged period by period, it would never be reported).
 TEST(DecelSupervision, AShortfallWhoseReadingsDipIntoTheMarginNowAndThenIsReported) {
   bc::DecelSupervision s(bc::SupervisionConfig{}, kDt);
-  for (int k = 0; k < periods(2.1); ++k) s.update(true, true, 1.0, k % 4 == 3 ? 0.95 : 0.75);
+  for (int k = 0; k < periods(2.1); ++k) s.update(true, true, true, 1.0, k % 4 == 3 ? 0.95 : 0.75);
   EXPECT_TRUE(s.shortfall());
   EXPECT_NEAR(s.error_mps2(), -0.2, 1e-9);
 }
@@ -58,12 +58,12 @@ TEST(DecelSupervision, AShortfallWhoseReadingsDipIntoTheMarginNowAndThenIsReport
 // window: no excess. 0.2 too much for the whole window is one.
 TEST(DecelSupervision, ATransientBeyondTheMarginIsJudgedByWhatItDoesToTheWindow) {
   bc::DecelSupervision s(bc::SupervisionConfig{}, kDt);
-  for (int k = 0; k < periods(1); ++k) s.update(true, true, 1.0, 1.0);
-  for (int k = 0; k < periods(1); ++k) s.update(true, true, 1.0, 1.25);
-  for (int k = 0; k < periods(1); ++k) s.update(true, true, 1.0, 1.0);
+  for (int k = 0; k < periods(1); ++k) s.update(true, true, true, 1.0, 1.0);
+  for (int k = 0; k < periods(1); ++k) s.update(true, true, true, 1.0, 1.25);
+  for (int k = 0; k < periods(1); ++k) s.update(true, true, true, 1.0, 1.0);
   EXPECT_FALSE(s.excess());
   EXPECT_NEAR(s.error_mps2(), 0.125, 1e-9);
-  for (int k = 0; k < periods(2.1); ++k) s.update(true, true, 1.0, 1.2);
+  for (int k = 0; k < periods(2.1); ++k) s.update(true, true, true, 1.0, 1.2);
   EXPECT_TRUE(s.excess());
 }
 
@@ -72,10 +72,46 @@ TEST(DecelSupervision, AWindowOfAFewPeriodsIsAsLongAsConfigured) {
   bc::SupervisionConfig c;
   c.decel_time_s = 0.05;
   bc::DecelSupervision s(c, kDt);
-  for (int k = 0; k < 4; ++k) s.update(true, true, 1.0, 0.8);
+  for (int k = 0; k < 4; ++k) s.update(true, true, true, 1.0, 0.8);
   EXPECT_FALSE(s.shortfall());
-  s.update(true, true, 1.0, 0.8);
+  s.update(true, true, true, 1.0, 0.8);
   EXPECT_TRUE(s.shortfall());
+}
+
+// A stop's length goes with the deceleration's fraction: 0.12 short of a
+// quarter of full service is a stop 1.9 times as long, and reported, where
+// 0.12 short of full service is within the margin. Below, the margin keeps
+// what the measurement and an unknown gradient of 5 per mille take.
+TEST(DecelSupervision, TheMarginIsAFractionOfTheTargetWithinItsBounds) {
+  const bc::SupervisionConfig c;  // a fifth, 0.05 to 0.15 m/s^2
+  EXPECT_DOUBLE_EQ(c.decel_margin_at(1.1), 0.15);
+  EXPECT_DOUBLE_EQ(c.decel_margin_at(0.5), 0.1);
+  EXPECT_DOUBLE_EQ(c.decel_margin_at(0.1), 0.05);
+  const auto shortfall_of = [&](double target, double measured) {
+    bc::DecelSupervision s(c, kDt);
+    for (int k = 0; k < periods(2.1); ++k) s.update(true, true, true, target, measured);
+    return s.shortfall();
+  };
+  EXPECT_TRUE(shortfall_of(0.25, 0.13));
+  EXPECT_FALSE(shortfall_of(1.0, 0.88));
+  EXPECT_FALSE(shortfall_of(0.25, 0.21));
+}
+
+// decel and pi over-brake by design in their delay: an excess is judged on a
+// window wholly after it. Short in the delay is short all the same.
+TEST(DecelSupervision, AnExcessIsJudgedOnlyOverAWindowWhollyWatchedForItAShortfallFromTheBuildUp) {
+  bc::DecelSupervision over(bc::SupervisionConfig{}, kDt), under(bc::SupervisionConfig{}, kDt);
+  for (int k = 0; k < periods(2.1); ++k) {
+    over.update(true, true, false, 1.0, 1.3);
+    under.update(true, true, false, 1.0, 0.7);
+  }
+  EXPECT_FALSE(over.excess());
+  EXPECT_TRUE(under.shortfall());
+  // Watched for it from now: half the window is the delay's.
+  for (int k = 0; k < periods(1); ++k) over.update(true, true, true, 1.0, 1.3);
+  EXPECT_FALSE(over.excess());
+  for (int k = 0; k < periods(1.1); ++k) over.update(true, true, true, 1.0, 1.3);
+  EXPECT_TRUE(over.excess());
 }
 
 namespace {

@@ -11,17 +11,20 @@
 namespace brake::control {
 
 // The train decelerating less (shortfall) or more (excess) than its target by
-// more than the margin, on average over the last `decel_time_s` it was
-// watched: braking, past the build-up (and the delay of decel and pi), above
-// the speed where deceleration can be measured, no axle sliding. Judged on the window's
-// mean, not period by period: the measured deceleration of phonic wheels
-// scatters by some 0.05 m/s^2, and a train 0.2 short whose every few periods
-// read within the margin must not go unreported for a whole stop. Clears
-// once the mean has been within the margin for a window's time, and on release.
+// more than the margin (a fraction of the target, bounded), on average over
+// the last `decel_time_s` it was watched: braking, past the build-up, above
+// the speed where deceleration can be measured, no axle sliding. An excess
+// only over a window wholly `excess_watched`: decel and pi over-brake by
+// design in their delay, but a train short in it is short. Judged on the
+// window's mean, not period by period: the measured deceleration of phonic
+// wheels scatters by some 0.05 m/s^2, and a train 0.2 short whose every few
+// periods read within the margin must not go unreported for a whole stop.
+// Clears once the mean has been within the margin for a window's time, and
+// on release.
 class DecelSupervision {
  public:
   DecelSupervision(const SupervisionConfig& config, double period_s) noexcept;
-  void update(bool braking, bool watched, double target_mps2, double measured_mps2) noexcept;
+  void update(bool braking, bool watched, bool excess_watched, double target_mps2, double measured_mps2) noexcept;
   bool shortfall() const noexcept { return shortfall_; }
   bool excess() const noexcept { return excess_; }
   // Measured - target, the mean over the window as last judged (over what of it there is).
@@ -33,11 +36,13 @@ class DecelSupervision {
   static constexpr std::size_t kMaxBlocks = 20;
   SupervisionConfig c_;
   std::size_t window_blocks_ = kMaxBlocks, block_periods_ = 1;
-  std::array<double, kMaxBlocks> block_sum_{};  // summed error of the last finished blocks
+  std::array<double, kMaxBlocks> block_sum_{};         // summed error of the last finished blocks
+  std::array<double, kMaxBlocks> block_target_sum_{};  // ... and their summed target
   std::size_t blocks_ = 0, head_ = 0;        // finished blocks in the window, the oldest's slot
-  double open_sum_ = 0;                      // the block being filled
+  double open_sum_ = 0, open_target_sum_ = 0;  // the block being filled
   std::size_t open_periods_ = 0;
   std::size_t within_blocks_ = 0;            // judged within the margin in a row
+  std::size_t excess_periods_ = 0;           // watched for an excess in a row
   bool shortfall_ = false, excess_ = false;
   double error_ = 0;
 };

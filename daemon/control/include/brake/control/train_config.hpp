@@ -1,6 +1,7 @@
 #pragma once
 // Everything the braking-force management knows about the train and its own
 // tuning. SI units throughout; the paper's test train is the default.
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <optional>
@@ -128,7 +129,16 @@ struct ControlConfig {
 
 // What the gateway watches around the control (supervision.hpp).
 struct SupervisionConfig {
-  double decel_margin_mps2 = 0.15;   // decel_shortfall / decel_excess beyond this
+  // decel_shortfall / decel_excess: the mean this far from the target's, a
+  // fraction of it between the two bounds. A stop's length goes with the
+  // deceleration's fraction: 0.15 m/s^2 short of a quarter of full service is
+  // a stop twice as long.
+  double decel_margin_ratio = 0.2;
+  double decel_margin_min_mps2 = 0.05;  // the measurement's and an unknown gradient's (5 per mille) share
+  double decel_margin_mps2 = 0.15;
+  double decel_margin_at(double target_mps2) const noexcept {
+    return std::clamp(decel_margin_ratio * std::abs(target_mps2), decel_margin_min_mps2, decel_margin_mps2);
+  }
   double decel_time_s = 2.0;         // on average over this long
   double decel_from_s = 2.5;         // after initiation (in decel and pi after their delay too): the build-up is no fault
   double min_speed_mps = 5 / 3.6;    // below, the last metres: deceleration is not measured well enough
