@@ -827,11 +827,12 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   const double force_ratio = braking && target_decel_ > 0.3 ? decel / target_decel_ : 1.0;
   since_initiation_s_ = braking ? since_initiation_s_ + dt_ : 0.0;
   // Watched from the build-up; the correction of decel and pi once it has
-  // reached the rail after their delay (what they do in it is by design).
+  // reached the rail after their delay (what they do in it is by design). In
+  // emergency no mode corrects: all are judged alike.
   const bool watched = braking && since_initiation_s_ >= config_.supervision.decel_from_s && speed_ok &&
                        speed >= config_.supervision.min_speed_mps && !sliding;
-  const bool corrected = since_initiation_s_ >= config_.supervision.decel_from_s +
-                                                    ((k.mode == Mode::decel || k.mode == Mode::pi) ? k.delay_s : 0.0);
+  const bool delayed = (k.mode == Mode::decel || k.mode == Mode::pi) && !emergency;
+  const bool corrected = since_initiation_s_ >= config_.supervision.decel_from_s + (delayed ? k.delay_s : 0.0);
   // The load is judged by the mass the loop implies, told from a gradient
   // (k from d): a downhill is no heavier train.
   const double mass_ratio = k.mode == Mode::adaptive

@@ -292,6 +292,27 @@ mode = "service"
   EXPECT_FALSE(a.faults_raised & bp::fault_decel_shortfall);
 }
 
+// In emergency no mode corrects (paper 4.1 (2)): what decel's delay excuses does
+// not apply, and every mode is judged alike. Pads at 0.5 against the preset
+// 0.35 over-brake a 7.5 s emergency stop from 40 km/h, over before a window
+// after decel's delay would be.
+TEST(Supervision, InEmergencyEveryModeIsJudgedAlike) {
+  const auto s = bpl::parse_scenario(R"(name = "emergency-strong-pads"
+[train]
+load = "AW2"
+initial_speed_kmh = 40
+[friction]
+constant = 0.5
+[command]
+mode = "emergency"
+)",
+                                     "emergency-strong-pads.toml");
+  const auto n = run(s, bc::Mode::nominal);
+  EXPECT_TRUE(n.faults_raised & bp::fault_decel_excess);
+  for (auto mode : {bc::Mode::decel, bc::Mode::pi, bc::Mode::adaptive})
+    EXPECT_EQ(run(s, mode).faults_raised, n.faults_raised) << bc::mode_name(mode);
+}
+
 // At a part of full service the margin is a fifth of the target. Nominal
 // leaves a 14 per mille downhill uncorrected: 0.11 short of 0.35 m/s^2 on
 // average, a stop 32 % long, and within an absolute 0.15 it went unreported.
