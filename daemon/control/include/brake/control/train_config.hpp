@@ -131,8 +131,8 @@ struct ControlConfig {
 struct SupervisionConfig {
   // decel_shortfall / decel_excess: the mean this far from the target's, a
   // fraction of it between the two bounds. A stop's length goes with the
-  // deceleration's fraction: 0.15 m/s^2 short of a quarter of full service is
-  // a stop twice as long.
+  // deceleration's fraction: 0.15 m/s^2 short of a third of full service is
+  // a stop nearly twice as long, of full service a sixth longer.
   double decel_margin_ratio = 0.2;
   double decel_margin_min_mps2 = 0.05;  // the measurement's and an unknown gradient's (5 per mille) share
   double decel_margin_mps2 = 0.15;
@@ -140,7 +140,7 @@ struct SupervisionConfig {
     return std::clamp(decel_margin_ratio * std::abs(target_mps2), decel_margin_min_mps2, decel_margin_mps2);
   }
   double decel_time_s = 2.0;         // on average over this long
-  double decel_from_s = 2.5;         // after initiation (in decel and pi after their delay too): the build-up is no fault
+  double decel_from_s = 2.5;         // after initiation: the build-up is no fault (an excess in decel and pi: after their delay too)
   double min_speed_mps = 5 / 3.6;    // below, the last metres: deceleration is not measured well enough
   double bogie_band_pa = 50e3;       // a bogie this far from what its target should have given ...
   double bogie_time_s = 1.5;         // ... for this long has failed
