@@ -3,6 +3,7 @@
 // tuning. SI units throughout; the paper's test train is the default.
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <optional>
 #include <string>
