@@ -52,6 +52,18 @@ double Controller::bogie_friction(std::size_t bogie) const noexcept {
   return config_.train.cars[bogie / kBogiesPerCar].motor ? e.preset_friction_motor : e.preset_friction_trailer;
 }
 
+// What a failed bogie is taken to give: its reading, but nothing where that
+// is more than the band above both its target and what the target should
+// have given by now, for its unit exhausts a cylinder below a transducer stuck
+// high (nominal stopped 18 % long with one such trailer bogie at full
+// service). A cylinder that truly stays above (an exhaust valve stuck) brakes
+// more than its share, not less.
+double Controller::failed_bogie_pressure_pa(const BogieInput& bogie, std::size_t b) const noexcept {
+  const double measured = bogie.pressure_valid ? finite_or(bogie.cylinder_pressure_pa, 0.0) : 0.0;
+  const double sent = std::max(out_.target_pressure_pa[b], bogie_supervision_.expected_pa(b));
+  return measured > sent + config_.supervision.bogie_band_pa ? 0.0 : measured;
+}
+
 Controller::Masses Controller::masses(const Inputs& in, Faults& faults) const noexcept {
   const auto& t = config_.train;
   Masses m;
@@ -98,7 +110,9 @@ double Controller::nominal_force(const Inputs& in, bool& pressures_ok, bool& ed_
       pressures_ok = false;
       continue;
     }
-    force += bogie_force_n(t.brake, bogie_friction(b), bogie.cylinder_pressure_pa);
+    const bool failed = bogie_supervision_.failed()[b];
+    force += bogie_force_n(t.brake, bogie_friction(b),
+                           failed ? failed_bogie_pressure_pa(bogie, b) : bogie.cylinder_pressure_pa);
   }
   for (std::size_t c = 0; c < t.car_count; ++c) {
     if (!t.cars[c].motor) continue;
@@ -345,7 +359,7 @@ void Controller::supervise(const Inputs& in, bool braking, bool watched, bool co
   auto& faults = out_.status.faults;
   decel_supervision_.update(braking, watched, corrected_watched, target_decel_, reference_.decel_mps2());
   std::array<double, kMaxBogies> measured{};
-  std::bitset<kMaxBogies> have, wsp, backup;
+  std::bitset<kMaxBogies> have, dumping, wsp, backup;
   for (std::size_t b = 0; b < t.bogie_count(); ++b) {
     const auto& bogie = in.bogies[b];
     measured[b] = bogie.cylinder_pressure_pa;
@@ -353,10 +367,11 @@ void Controller::supervise(const Inputs& in, bool braking, bool watched, bool co
     // Its own WSP activity, not the train's: a bogie that stops following its
     // target while another bogie's WSP cycles is failed all the same (on poor
     // rail a bogie cut out went unnoticed for the 24 s the others slid).
-    wsp[b] = bogie.sliding[0] || bogie.sliding[1] || since_bogie_slide_s_[b] < config_.control.slide_hold_s;
+    dumping[b] = bogie.sliding[0] || bogie.sliding[1];
+    wsp[b] = dumping[b] || since_bogie_slide_s_[b] < config_.control.slide_hold_s;
     backup[b] = bogie.backup_active && bogie.speed_valid;
   }
-  bogie_supervision_.update(braking, t.bogie_count(), out_.target_pressure_pa, measured, have, wsp, backup);
+  bogie_supervision_.update(braking, t.bogie_count(), out_.target_pressure_pa, measured, have, dumping, wsp, backup);
   // The loop's force is no measure of the mass while the train falls short
   // of its target on rail that has slid in this application: it asks for
   // more in vain. (Short with no slide, the reading may well be what is wrong.)
@@ -481,11 +496,13 @@ void Controller::blend(const Inputs& in, bool braking, double target_force, cons
     if (adaptive_sliding_) ep_lag = std::min(ep_lag, target_force - ep_arriving);
     const double ep_planned = ep_arriving + ep_lag;
     double ep_achieved = 0;
-    for (std::size_t b = 0; b < t.bogie_count(); ++b)
-      if (in.bogies[b].pressure_valid)
-        ep_achieved += bogie_force_n(t.brake, bogie_friction(b),
-                                     std::min(finite_or(in.bogies[b].cylinder_pressure_pa, 0.0),
-                                              bogie_supervision_.expected_pa(b)));
+    for (std::size_t b = 0; b < t.bogie_count(); ++b) {
+      const auto& bogie = in.bogies[b];
+      if (!bogie.pressure_valid) continue;
+      const double measured = bogie_supervision_.failed()[b] ? failed_bogie_pressure_pa(bogie, b)
+                                                             : finite_or(bogie.cylinder_pressure_pa, 0.0);
+      ep_achieved += bogie_force_n(t.brake, bogie_friction(b), std::min(measured, bogie_supervision_.expected_pa(b)));
+    }
     // What ED was asked for last period and has not achieved, beyond a tenth
     // of it (its feedback's noise and gain error, not a lag worth EP's valves).
     const double ed_lagging = std::max(0.0, 0.9 * ed_planned_n_ - achieved_total);
@@ -567,8 +584,7 @@ void Controller::blend(const Inputs& in, bool braking, double target_force, cons
     for (std::size_t b = 0; b < bogies; ++b) {
       if (!failed[b]) continue;
       full[b] = true;
-      const auto& bogie = in.bogies[b];
-      const double given = bogie.pressure_valid ? bogie_force_n(t.brake, bogie_friction(b), finite_or(bogie.cylinder_pressure_pa, 0.0)) : 0.0;
+      const double given = bogie_force_n(t.brake, bogie_friction(b), failed_bogie_pressure_pa(in.bogies[b], b));
       missing += std::max(0.0, force[b] - given);
     }
     remaining += distribute(missing);
@@ -772,15 +788,17 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   // EP as the cylinders' model gives it from what was sent, not as measured:
   // the estimate is made in the units of what is sent, so that a cylinder that
   // delivers less (a leak, the hold band) shows in k rather than hiding in u.
-  // A failed bogie gives no more than it measures (cut out: nothing, as the
-  // redistribution counts it) nor than was sent (a transducer stuck high).
+  // A failed bogie gives what the redistribution counts (cut out: what it
+  // measures; a transducer stuck high: nothing), and no more than was sent.
   // Nor does a bogie whose WSP has dumped, until it has refilled (dead time
   // and three lags): the model does not know of the dump, and the refill
   // would read as a weak train.
   double ep_expected = 0;
   for (std::size_t b = 0; b < t.bogie_count(); ++b) {
     double pressure = bogie_supervision_.expected_pa(b);
-    if (bogie_supervision_.failed()[b] || since_bogie_slide_s_[b] < refill_s_)
+    if (bogie_supervision_.failed()[b])
+      pressure = std::min(pressure, failed_bogie_pressure_pa(in.bogies[b], b));
+    else if (since_bogie_slide_s_[b] < refill_s_)
       pressure = std::min(pressure, finite_or(in.bogies[b].cylinder_pressure_pa, 0.0));
     ep_expected += bogie_force_n(t.brake, bogie_friction(b), pressure);
   }

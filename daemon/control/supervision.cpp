@@ -62,7 +62,8 @@ void BogieSupervision::start_from(std::size_t bogie, double pressure_pa) noexcep
 
 void BogieSupervision::update(bool braking, std::size_t bogies, const std::array<double, kMaxBogies>& targets_pa,
                               const std::array<double, kMaxBogies>& measured_pa, const std::bitset<kMaxBogies>& measured,
-                              const std::bitset<kMaxBogies>& wsp_active, const std::bitset<kMaxBogies>& backup) noexcept {
+                              const std::bitset<kMaxBogies>& dumping, const std::bitset<kMaxBogies>& wsp_active,
+                              const std::bitset<kMaxBogies>& backup) noexcept {
   const std::size_t delayed = (head_ + kDelaySlots - dead_periods_) % kDelaySlots;
   for (std::size_t b = 0; b < bogies && b < kMaxBogies; ++b) {
     // A reading back after longer than the dead time (this unit's bus was
@@ -73,10 +74,27 @@ void BogieSupervision::update(bool braking, std::size_t bogies, const std::array
     history_[b][head_] = targets_pa[b];
     // The model of a bogie that works: the target a dead time ago, through the cylinder's lag.
     expected_[b] += (history_[b][delayed] - expected_[b]) * lag_gain_;
+    if (!dumping[b]) dump_s_[b] = 0;
     if (!braking) {
       failed_[b] = false;
       off_s_[b] = 0;
+      dumps_unanswered_[b] = 0;
       continue;
+    }
+    // A dump that does not show in the reading: below a transducer stuck low
+    // its unit fills the cylinder to the reservoir, and the bogie slides dump
+    // after dump at a target within the band of what it reads.
+    if (dumping[b] && measured[b]) {
+      if (dump_s_[b] == 0) {
+        dump_from_pa_[b] = measured_pa[b];
+        dump_fell_[b] = false;
+      }
+      const bool judged = dump_s_[b] >= kDumpJudgedS;
+      dump_s_[b] += dt_;
+      dump_fell_[b] = dump_fell_[b] || measured_pa[b] < dump_from_pa_[b] - kDumpFallPa;
+      if (!judged && dump_s_[b] >= kDumpJudgedS && !dump_fell_[b] && dump_from_pa_[b] >= kDumpFromPa &&
+          ++dumps_unanswered_[b] >= kDumpsUnanswered)
+        failed_[b] = true;
     }
     // On its local backup for the time, as long as a bogie off its target: a
     // target or two late (a loaded host) is a backup period, not a failed bogie.
@@ -95,9 +113,16 @@ void BogieSupervision::update(bool braking, std::size_t bogies, const std::array
     const double off = std::abs(measured_pa[b] - expected_[b]);
     // A bogie that closes on its model is following, only slower than it:
     // on a step (an emergency) a pilot that fills towards the reservoir
-    // takes longer than the model's lag, and a slow cylinder more so.
+    // takes longer than the model's lag, and a slow cylinder more so; a fast
+    // one is ahead of it, on its way to the target. A reading further than
+    // the target by the band, on the model's way, is none of these: a
+    // transducer stuck at 230 kPa read within the band of the model rising
+    // to 250 kPa 1.2 s into a stop, before the time was up, and its bogie
+    // filled to the reservoir and slid unreported.
     auto& past = past_off_[b][converge_head_];
-    const bool closing = off < past - kClosingPa;
+    const double ahead = measured_pa[b] - expected_[b], asked = targets_pa[b] - expected_[b];
+    const bool beyond_target = ahead * asked > 0 && std::abs(ahead) > std::abs(asked) + c_.bogie_band_pa;
+    const bool closing = off < past - kClosingPa && !beyond_target;
     past = off;
     if (off <= c_.bogie_band_pa)
       off_s_[b] = 0;

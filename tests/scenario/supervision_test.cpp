@@ -360,6 +360,41 @@ TEST(Supervision, ACutOutBogieAndALeakingCylinderAreFailedAndTheOthersTakeOver) 
   }
 }
 
+// A transducer stuck high (800 kPa on a trailer bogie): its unit exhausts the
+// cylinder, and the bogie gives nothing. Taken at its reading it gave more
+// than its share, nothing went to the others, and nominal and decel stopped
+// 18 % long (decel's beta read the 800 kPa as force). Taken as nothing, every
+// mode stops as with that bogie cut out.
+TEST(Supervision, ATransducerStuckHighCountsAsACutOutInEveryMode) {
+  const std::string train = "name = \"stuck-high\"\n[train]\nload = \"AW2\"\ninitial_speed_kmh = 100\ned_enabled = true\n"
+                            "[command]\nmode = \"service\"\nlevel = 100\n[actual]\n";
+  const auto stuck = bpl::parse_scenario(train + "pressure_sensor_stuck_kpa = { 3 = 800 }\n", "stuck-high.toml");
+  const auto cut_out = bpl::parse_scenario(train + "cut_out_at_s = { 3 = 0.01 }\n", "cut-out.toml");
+  for (const auto mode : {bc::Mode::nominal, bc::Mode::decel, bc::Mode::adaptive, bc::Mode::pi}) {
+    const auto r = run(stuck, mode), c = run(cut_out, mode);
+    EXPECT_EQ(r.bogies_failed, 1u << 2) << int(mode);
+    EXPECT_LT(r.metrics.stop_distance_error_pct, 6.0) << int(mode);
+    EXPECT_NEAR(r.metrics.stop_distance_m, c.metrics.stop_distance_m, 0.015 * c.metrics.stop_distance_m) << int(mode);
+  }
+}
+
+// A transducer stuck at 39 kPa on a motor bogie while ED brakes: the gateway
+// sends that bogie the return spring's pressure, within the band of what it
+// reads, and its unit fills the cylinder to the reservoir below the reading.
+// The bogie slides dump after dump, and its reading does not fall in them.
+// Adaptive's targets never left the band: 114 WSP dumps, and nothing raised.
+TEST(Supervision, ATransducerStuckLowThatDoesNotFallInTheDumpsIsFailedInEveryMode) {
+  const auto s = bpl::parse_scenario(
+      "name = \"stuck-low\"\n[train]\nload = \"AW2\"\ninitial_speed_kmh = 130\ned_enabled = true\n"
+      "[command]\nmode = \"service\"\nlevel = 55\n[actual]\npressure_sensor_stuck_kpa = { 2 = 39 }\n",
+      "stuck-low.toml");
+  for (const auto mode : {bc::Mode::nominal, bc::Mode::decel, bc::Mode::adaptive, bc::Mode::pi}) {
+    const auto r = run(s, mode);
+    EXPECT_EQ(r.bogies_failed, 1u << 1) << int(mode);
+    EXPECT_TRUE(r.faults_raised & bp::fault_bogie_fault) << int(mode);
+  }
+}
+
 // ---- the holding brake --------------------------------------------------------------
 
 namespace {

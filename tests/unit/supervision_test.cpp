@@ -135,8 +135,8 @@ struct Cylinder {
 struct Bogies {
   bc::BogieSupervision s{bc::SupervisionConfig{}, kDt};
   std::array<double, bc::kMaxBogies> target{}, measured{};
-  std::bitset<bc::kMaxBogies> have = std::bitset<bc::kMaxBogies>().set(), wsp, backup;
-  void update(bool braking = true) { s.update(braking, 4, target, measured, have, wsp, backup); }
+  std::bitset<bc::kMaxBogies> have = std::bitset<bc::kMaxBogies>().set(), dumping, wsp, backup;
+  void update(bool braking = true) { s.update(braking, 4, target, measured, have, dumping, wsp, backup); }
 };
 
 }  // namespace
@@ -246,6 +246,55 @@ TEST(BogieSupervision, AReadingBackAfterLongerThanTheDeadTimeRestartsTheModelASh
   }
   EXPECT_GT(cut_out_failed_at, 0);
   EXPECT_LT(cut_out_failed_at, 1.0) << "short gaps keep the model: far off, sooner than the time";
+}
+
+// A WSP dump empties the cylinder by a third in 0.1 s. A reading that does
+// not fall in two dumps is not the cylinder's; one such dump, or dumps whose
+// reading falls, fail nothing; nor does a dump from below 30 kPa.
+TEST(BogieSupervision, AReadingThatDoesNotFallInTwoDumpsIsFailed) {
+  Bogies b;
+  b.target = {60e3, 300e3, 300e3, 20e3};
+  b.measured[0] = 39e3;  // stuck: its cylinder is at the reservoir's pressure
+  b.measured[3] = 20e3;  // too low to judge a dump by
+  for (std::size_t i = 0; i < 4; ++i) b.s.start_from(i, b.target[i]);  // braking for a while
+  double cylinder = 300e3;
+  for (int k = 0; k < periods(4); ++k) {
+    const double t = k * kDt;
+    const bool dump = std::fmod(t, 1.0) >= 0.5 && std::fmod(t, 1.0) < 0.65;  // 0.15 s at 0.5 s and 1.5 s
+    b.dumping = dump ? std::bitset<bc::kMaxBogies>().set() : std::bitset<bc::kMaxBogies>();
+    b.wsp = b.dumping;
+    cylinder = dump ? cylinder * std::exp(-kDt / 0.25) : 300e3;
+    b.measured[1] = cylinder;
+    b.measured[2] = t < 1 ? 300e3 : cylinder;  // stuck in the first dump only
+    b.update();
+    if (t < 1.5) {
+      EXPECT_FALSE(b.s.failed()[0]) << t;
+    }
+  }
+  EXPECT_TRUE(b.s.failed()[0]);
+  EXPECT_FALSE(b.s.failed()[1]);
+  EXPECT_FALSE(b.s.failed()[2]);
+  EXPECT_FALSE(b.s.failed()[3]);
+  b.update(false);
+  EXPECT_FALSE(b.s.failed().any());
+}
+
+// A transducer stuck at 230 kPa, the target rising to 250 kPa: the model
+// closes on the reading, but the reading was beyond the target all the way,
+// which no filling cylinder is. It is failed before the model reaches the
+// band around it (once credited as closing, it never was).
+TEST(BogieSupervision, AReadingBeyondItsTargetIsNoCylinderClosingOnItsModel) {
+  Bogies b;
+  double failed_at = -1;
+  for (int k = 0; k < periods(3); ++k) {
+    const double t = k * kDt;
+    b.target.fill(std::min(250e3, 250e3 * t));  // the rate limit's ramp
+    b.measured.fill(230e3);
+    b.update();
+    if (failed_at < 0 && b.s.failed()[0]) failed_at = t;
+  }
+  ASSERT_GT(failed_at, 0);
+  EXPECT_LT(failed_at, 0.8);
 }
 
 TEST(LoadPlausibility, ALoopNeedingMoreThanTheMarginMoreForceThanTheReadingSaysIsLatchedUntilStandstill) {

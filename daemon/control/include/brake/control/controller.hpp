@@ -140,6 +140,7 @@ class Controller {
   void blend(const Inputs& in, bool braking, double target_force, const Masses& m, double defended_factor,
              double speed, bool speed_ok) noexcept;
   double bogie_friction(std::size_t bogie) const noexcept;
+  double failed_bogie_pressure_pa(const BogieInput& bogie, std::size_t b) const noexcept;
 
   Config config_;
   double dt_;

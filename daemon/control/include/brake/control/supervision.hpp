@@ -53,16 +53,22 @@ class DecelSupervision {
 // reports its local backup for that time, is failed until the next release. Far beyond
 // the band the time shortens in proportion: n bands off, a (n - 1)th of it.
 // While it closes on the model (by 5 kPa in 0.1 s) the time stands still: a
-// slow fill that arrives is no fault, a cut-out or a leak does not close.
+// slow fill that arrives is no fault, a cut-out or a leak does not close; nor
+// does a reading beyond its target, that the model only moves towards.
 // A reading back after longer than the dead time restarts the model from it.
+// A WSP dump empties the cylinder: a bogie whose reading does not fall in two
+// of its dumps reads something else than its cylinder (a transducer stuck),
+// and is failed too.
 class BogieSupervision {
  public:
   BogieSupervision(const SupervisionConfig& config, double period_s) noexcept;
   // targets_pa: what the gateway commanded last period; measured_pa and the
-  // rest: this period's feedback of each bogie.
+  // rest: this period's feedback of each bogie. dumping: its WSP flags a
+  // slide now (and dumps); wsp_active: that, or it has not refilled since.
   void update(bool braking, std::size_t bogies, const std::array<double, kMaxBogies>& targets_pa,
               const std::array<double, kMaxBogies>& measured_pa, const std::bitset<kMaxBogies>& measured,
-              const std::bitset<kMaxBogies>& wsp_active, const std::bitset<kMaxBogies>& backup) noexcept;
+              const std::bitset<kMaxBogies>& dumping, const std::bitset<kMaxBogies>& wsp_active,
+              const std::bitset<kMaxBogies>& backup) noexcept;
   // The model of a bogie from a cylinder at this pressure, as if it had held it for ever.
   void start_from(std::size_t bogie, double pressure_pa) noexcept;
   const std::bitset<kMaxBogies>& failed() const noexcept { return failed_; }
@@ -83,6 +89,15 @@ class BogieSupervision {
   static constexpr double kClosingPa = 5e3;
   std::array<std::array<double, kConvergeSlots>, kMaxBogies> past_off_{};
   std::size_t converge_head_ = 0;
+  // A dump judged after this long: by then a cylinder at 30 kPa or more has
+  // lost a third (the bench's dump, 0.25 s; its dumps last 0.12-0.22 s).
+  static constexpr double kDumpJudgedS = 0.1;
+  static constexpr double kDumpFromPa = 30e3;
+  static constexpr double kDumpFallPa = 6e3;  // four times the transducer's noise
+  static constexpr int kDumpsUnanswered = 2;
+  std::array<double, kMaxBogies> dump_s_{}, dump_from_pa_{};
+  std::array<bool, kMaxBogies> dump_fell_{};
+  std::array<int, kMaxBogies> dumps_unanswered_{};
   std::bitset<kMaxBogies> failed_;
 };
 
