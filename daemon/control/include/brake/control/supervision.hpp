@@ -57,8 +57,8 @@ class DecelSupervision {
 // does a reading beyond its target, that the model only moves towards.
 // A reading back after longer than the dead time restarts the model from it.
 // A WSP dump empties the cylinder: a bogie whose reading does not fall in two
-// of its dumps reads something else than its cylinder (a transducer stuck),
-// and is failed too.
+// of its dumps reads something other than its cylinder (a transducer stuck),
+// and is failed too. The slide flags are taken to mean that the unit dumps.
 class BogieSupervision {
  public:
   BogieSupervision(const SupervisionConfig& config, double period_s) noexcept;
@@ -93,7 +93,7 @@ class BogieSupervision {
   // lost a third (the bench's dump, 0.25 s; its dumps last 0.12-0.22 s).
   static constexpr double kDumpJudgedS = 0.1;
   static constexpr double kDumpFromPa = 30e3;
-  static constexpr double kDumpFallPa = 6e3;  // four times the transducer's noise
+  static constexpr double kDumpFallPa = 6e3;  // four times the bench transducer's noise
   static constexpr int kDumpsUnanswered = 2;
   std::array<double, kMaxBogies> dump_s_{}, dump_from_pa_{};
   std::array<bool, kMaxBogies> dump_fell_{};
