@@ -110,7 +110,7 @@ void BogieSupervision::update(bool braking, std::size_t bogies, const std::array
     if (wsp_active[b] || !measured[b]) continue;
     // Beyond the band for the time fails it; a bogie many bands off (cut out,
     // a burst hose) sooner, in proportion: at twice the band the time, at seven a sixth of it.
-    const double off = std::abs(measured_pa[b] - expected_[b]);
+    const double ahead = measured_pa[b] - expected_[b], off = std::abs(ahead);
     // A bogie that closes on its model is following, only slower than it:
     // on a step (an emergency) a pilot that fills towards the reservoir
     // takes longer than the model's lag, and a slow cylinder more so; a fast
@@ -120,8 +120,8 @@ void BogieSupervision::update(bool braking, std::size_t bogies, const std::array
     // to 250 kPa 1.2 s into a stop, before the time was up, and its bogie
     // filled to the reservoir and slid unreported.
     auto& past = past_off_[b][converge_head_];
-    const double ahead = measured_pa[b] - expected_[b], asked = targets_pa[b] - expected_[b];
-    const bool beyond_target = ahead * asked > 0 && std::abs(ahead) > std::abs(asked) + c_.bogie_band_pa;
+    const double asked = targets_pa[b] - expected_[b];
+    const bool beyond_target = ahead * asked > 0 && off > std::abs(asked) + c_.bogie_band_pa;
     const bool closing = off < past - kClosingPa && !beyond_target;
     past = off;
     if (off <= c_.bogie_band_pa)
