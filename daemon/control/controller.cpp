@@ -11,6 +11,13 @@ namespace {
 
 double finite_or(double v, double fallback) { return std::isfinite(v) ? v : fallback; }
 
+// A gain outside [1/2, 2] is a failed sensor, not a train: the force stays within twice or half the nominal.
+constexpr double kGainMin = 0.5, kGainMax = 2.0;
+
+bool believable(const GainDisturbanceEstimator& e) {
+  return e.gain() >= kGainMin && e.gain() <= kGainMax && e.ed_gain() >= kGainMin && e.ed_gain() <= kGainMax;
+}
+
 }  // namespace
 
 Controller::Controller(const Config& config)
@@ -190,7 +197,7 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
                                        double ed_decel, double span_s) noexcept {
   const auto& k = config_.control;
   if (!braking) {
-    adaptive_running_ = adaptive_on_ = adaptive_slid_ = adaptive_sliding_ = false;
+    adaptive_running_ = adaptive_on_ = adaptive_relearning_ = adaptive_slid_ = adaptive_sliding_ = false;
     adaptive_final_ = adaptive_applied_ = 0;
     adaptive_slide_cap_ = k.beta_limit_mps2;
     adaptive_slide_floor_ = -k.beta_limit_mps2;
@@ -202,7 +209,7 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
   }
   if (!usable) {
     if (gap_s_ <= k.ride_through_s) return adaptive_applied_;
-    adaptive_running_ = adaptive_on_ = false;
+    adaptive_running_ = adaptive_on_ = adaptive_relearning_ = false;
     adaptive_final_ = adaptive_applied_ = adaptive_trim_ = 0;
     return 0;
   }
@@ -210,10 +217,10 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
   adaptive_sliding_ = sliding;
   const double past_every_s = k.adaptive_creep_lookback_s / static_cast<double>(adaptive_past_.size());
   if (!adaptive_running_) {
-    adaptive_.reset(speed, nominal_decel, ed_decel);
+    adaptive_.reset(speed, nominal_decel, ed_decel, adaptive_relearning_ ? adaptive_restart_d_mps2_ : 0.0);
     adaptive_running_ = true;
     adaptive_time_s_ = 0;
-    adaptive_past_.fill({adaptive_, 0});
+    adaptive_past_.fill({adaptive_, adaptive_final_});
     adaptive_past_due_s_ = past_every_s;
   } else {
     // In a slide the force at the rail is the rail's, not the cylinders':
@@ -241,10 +248,9 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
   if (!adaptive_on_ && (adaptive_time_s_ < k.adaptive_min_delay_s ||
                         (adaptive_.command_sd(target_decel_, ed_share) > k.adaptive_settled_sd_mps2 &&
                          adaptive_time_s_ < k.delay_s)))
-    return 0;
+    return adaptive_relearning_ ? adaptive_applied_ : 0.0;
   const double target = adaptive_target_;
-  // A gain outside [1/2, 2] is a failed sensor, not a train: the force stays within twice or half the nominal.
-  const GainDisturbance now = adaptive_.bounded(0.5, 2.0, k.beta_limit_mps2);
+  const GainDisturbance now = adaptive_.bounded(kGainMin, kGainMax, k.beta_limit_mps2);
   adaptive_mass_ratio_ = 1 / now.gain;
   // The dead zone is on the estimate, not on the correction: the correction
   // follows the target by the held k and d (the target moves the cylinders
@@ -285,6 +291,7 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
                                 -k.adaptive_trim_limit_mps2, k.adaptive_trim_limit_mps2);
   }
   adaptive_on_ = true;
+  adaptive_relearning_ = false;
   double raw = std::clamp(adaptive_held_.nominal_for(target, ed_share) - target + adaptive_trim_, -k.beta_limit_mps2,
                           k.beta_limit_mps2);
   // As decel's hold rule: no more force into a slide, and no less than before
@@ -319,21 +326,45 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
   return adaptive_applied_;
 }
 
+// A bogie failed in this application was in both estimates' u at its
+// model's pressure until then, so what they learnt of k was partly the
+// bogie's. The mass estimate, a diagnosis, starts afresh (with every relay
+// valve five times slower than the model its k raised load_implausible on a
+// right load reading); adaptive's only where its k is no train's (outside
+// [1/2, 2]: bounded, it explained too little, d made up the rest, and the
+// train stopped 17 % long). Both start from k = 1 and the disturbance they
+// had; adaptive's correction holds until the new estimate is certain, and its
+// trim stays. A believable estimate keeps learning: the shortfall it learnt
+// errs to more force, and restarted, a downhill's correction fell while it
+// relearnt (docs/control.md).
+void Controller::restart_estimates() noexcept {
+  const double limit = config_.control.beta_limit_mps2;
+  if (adaptive_running_ && !believable(adaptive_)) {
+    adaptive_restart_d_mps2_ = adaptive_.bounded(kGainMin, kGainMax, limit).disturbance_mps2;
+    adaptive_relearning_ = adaptive_on_ || adaptive_relearning_;
+    adaptive_running_ = adaptive_on_ = false;
+  }
+  if (mass_estimating_)
+    mass_restart_d_mps2_ = mass_estimator_.bounded(kGainMin, kGainMax, limit).disturbance_mps2;
+  mass_estimating_ = false;
+}
+
 double Controller::implied_mass_ratio(bool braking, bool usable, bool sliding, double nominal_decel, double ed_decel,
                                       double span_s) noexcept {
   if (!braking) {
     mass_estimating_ = false;
+    mass_restart_d_mps2_ = 0;
     return mass_ratio_ = 1;
   }
   if (!usable) return mass_ratio_;  // the estimate integrates across the gap
   if (!mass_estimating_) {
-    mass_estimator_.reset(rolling_mean_speed_mps_, nominal_decel, ed_decel);
+    mass_estimator_.reset(rolling_mean_speed_mps_, nominal_decel, ed_decel, mass_restart_d_mps2_);
     mass_estimating_ = true;
     return mass_ratio_;
   }
   mass_estimator_.update(rolling_mean_speed_mps_, nominal_decel, ed_decel, span_s, !sliding && reference_.tracking(),
                          speed_noise_.sd_mps());
-  return mass_ratio_ = 1 / mass_estimator_.bounded(0.5, 2.0, config_.control.beta_limit_mps2).gain;
+  return mass_ratio_ = 1 / mass_estimator_.bounded(kGainMin, kGainMax, config_.control.beta_limit_mps2).gain;
 }
 
 // The classic alternative: PI on the deceleration error, integrating only
@@ -785,6 +816,9 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
     if (t.cars[c].motor && in.ed[c].valid)
       ed_expected += in.ed[c].fault ? std::max(0.0, finite_or(in.ed[c].achieved_n, 0.0)) : ed_expected_n_[c];
   }
+  const auto failed = bogie_supervision_.failed();
+  if (braking && (failed & ~estimated_failed_).any()) restart_estimates();
+  estimated_failed_ = braking ? failed : std::bitset<kMaxBogies>{};
   // EP as the cylinders' model gives it from what was sent, not as measured:
   // the estimate is made in the units of what is sent, so that a cylinder that
   // delivers less (a leak, the hold band) shows in k rather than hiding in u.
@@ -796,8 +830,7 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   double ep_expected = 0;
   for (std::size_t b = 0; b < t.bogie_count(); ++b) {
     double pressure = bogie_supervision_.expected_pa(b);
-    if (bogie_supervision_.failed()[b])
-      pressure = std::min(pressure, failed_bogie_pressure_pa(in.bogies[b], b));
+    if (failed[b]) pressure = std::min(pressure, failed_bogie_pressure_pa(in.bogies[b], b));
     else if (since_bogie_slide_s_[b] < refill_s_)
       pressure = std::min(pressure, finite_or(in.bogies[b].cylinder_pressure_pa, 0.0));
     ep_expected += bogie_force_n(t.brake, bogie_friction(b), pressure);

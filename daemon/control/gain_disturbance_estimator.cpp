@@ -10,8 +10,9 @@ GainDisturbanceEstimator::GainDisturbanceEstimator(const GainDisturbanceConfig& 
   reset(0, 0);
 }
 
-void GainDisturbanceEstimator::reset(double speed_mps, double nominal_decel_mps2, double ed_decel_mps2) noexcept {
-  x_ << 1.0, 0.0, 0.0, 0.0, 0.0;
+void GainDisturbanceEstimator::reset(double speed_mps, double nominal_decel_mps2, double ed_decel_mps2,
+                                     double disturbance_mps2) noexcept {
+  x_ << 1.0, disturbance_mps2, 0.0, 0.0, 0.0;
   const double var_k = c_.initial_gain_sd * c_.initial_gain_sd;
   const double var_ed = c_.initial_ed_gain_sd * c_.initial_ed_gain_sd;
   const double shared = c_.initial_shared_gain_sd * c_.initial_shared_gain_sd;  // cov(k, k + e)

@@ -395,6 +395,28 @@ TEST(Supervision, ATransducerStuckLowThatDoesNotFallInTheDumpsIsFailedInEveryMod
   }
 }
 
+// Every relay valve five times slower than the cylinders' model: each bogie
+// falls behind its target and is failed. Until then the estimates' u had the
+// model's pressures, and adaptive's learnt k = 0.1 from them; once u took the
+// readings d rose to 0.44 to explain the rest, the correction took force
+// away, and adaptive stopped 17 % long (decel, on nominal's targets, 5.8 %).
+// The mass implied by such a k raised load_implausible in every mode, though
+// the load reading was right. A bogie failed restarts the mass estimate, and
+// adaptive's where its k is no train's.
+TEST(Supervision, BogiesFailedAsTooSlowRestartTheEstimatesInEveryMode) {
+  const auto s = bpl::parse_scenario(
+      "name = \"slow-valves\"\n[train]\nload = \"AW3\"\ninitial_speed_kmh = 140\ned_enabled = true\n"
+      "[command]\nmode = \"service\"\nlevel = 100\n[actual]\ncylinder_lag_factor = 5\n",
+      "slow-valves.toml");
+  const auto decel = run(s, bc::Mode::decel);
+  for (const auto mode : {bc::Mode::nominal, bc::Mode::decel, bc::Mode::adaptive, bc::Mode::pi}) {
+    const auto r = run(s, mode);
+    EXPECT_EQ(r.bogies_failed, 0xFu) << int(mode);
+    EXPECT_FALSE(r.faults_raised & bp::fault_load_implausible) << int(mode);
+    EXPECT_LE(r.metrics.stop_distance_error_pct, decel.metrics.stop_distance_error_pct + 0.5) << int(mode);
+  }
+}
+
 // ---- the holding brake --------------------------------------------------------------
 
 namespace {

@@ -3,6 +3,7 @@
 // control period, from an input snapshot to target pressures and ED requests.
 // Pure: no I/O, no clock, no heap after construction, deterministic.
 #include <array>
+#include <bitset>
 #include <cstdint>
 #include <limits>
 
@@ -131,6 +132,7 @@ class Controller {
   double disturbance_correction(bool braking, bool usable, bool sliding, double speed,
                                 double nominal_decel) noexcept;
   double pi_correction(bool braking, bool sliding, double target, double measured) noexcept;
+  void restart_estimates() noexcept;
   double adaptive_correction(bool braking, bool usable, bool sliding, double speed, double nominal_decel,
                              double ed_decel, double span_s) noexcept;
   // The mass the loop implies over the reading's, in the modes other than
@@ -188,6 +190,8 @@ class Controller {
   double pi_held_ = 0;       // the PI correction of the last period with a speed
   GainDisturbanceEstimator adaptive_;
   bool adaptive_running_ = false, adaptive_on_ = false;
+  bool adaptive_relearning_ = false;  // restarted mid-brake: the correction holds until the new estimate is certain
+  double adaptive_restart_d_mps2_ = 0;  // ... which starts from the disturbance the old one had
   double adaptive_time_s_ = 0, adaptive_final_ = 0, adaptive_applied_ = 0;
   GainDisturbance adaptive_held_;    // the estimate the correction is made from (dead zone)
   double adaptive_drift_s_ = 0;      // how long the estimate has been off it by the inner band
@@ -210,8 +214,12 @@ class Controller {
   double adaptive_past_due_s_ = 0;  // when the next is taken
   // In the other modes the same estimate, run beside the control for the
   // load's plausibility only: the paper's beta lumps a gradient with the mass.
+  // The failed bogies the estimates' u was made with: a bogie failed since
+  // was in u at its model's pressure, and what they learnt of k is its fault.
+  std::bitset<kMaxBogies> estimated_failed_;
   GainDisturbanceEstimator mass_estimator_;
   bool mass_estimating_ = false;
+  double mass_restart_d_mps2_ = 0;  // the disturbance it starts from (restart_estimates)
   double mass_ratio_ = 1;
   // What the traction units were asked for, through their response: the
   // adaptive mode's ED force, so that an error of their feedback is not one of its.

@@ -76,8 +76,9 @@ class GainDisturbanceEstimator {
  public:
   GainDisturbanceEstimator(const GainDisturbanceConfig& config, double period_s) noexcept;
   // Braking starts: the train runs at `speed` under nominal deceleration u (ED's
-  // part of it ed_decel); k = 1, d = 0, e = 0 with the initial uncertainty.
-  void reset(double speed_mps, double nominal_decel_mps2, double ed_decel_mps2 = 0) noexcept;
+  // part of it ed_decel); k = 1, d = disturbance (0: not known), e = 0 with the initial uncertainty.
+  void reset(double speed_mps, double nominal_decel_mps2, double ed_decel_mps2 = 0,
+             double disturbance_mps2 = 0) noexcept;
   // One period: the train's speed, its nominal deceleration u and ED's part of
   // it (0 without ED); dt_s may span a gap.
   // Without `learn` (an axle slides: the rail, not the cylinders, sets the force)
