@@ -384,7 +384,7 @@ double Controller::pi_correction(bool braking, bool sliding, double target, doub
 }
 
 // The watchers of supervision.hpp, fed with this period's inputs and last period's targets.
-void Controller::supervise(const Inputs& in, bool braking, bool watched, bool corrected_watched,
+void Controller::supervise(const Inputs& in, bool braking, bool emergency, bool watched, bool corrected_watched,
                            double mass_ratio) noexcept {
   const auto& t = config_.train;
   auto& faults = out_.status.faults;
@@ -402,7 +402,8 @@ void Controller::supervise(const Inputs& in, bool braking, bool watched, bool co
     wsp[b] = dumping[b] || since_bogie_slide_s_[b] < config_.control.slide_hold_s;
     backup[b] = bogie.backup_active && bogie.speed_valid;
   }
-  bogie_supervision_.update(braking, t.bogie_count(), out_.target_pressure_pa, measured, have, dumping, wsp, backup);
+  bogie_supervision_.update(braking, emergency, t.bogie_count(), out_.target_pressure_pa, measured, have, dumping, wsp,
+                            backup);
   // The loop's force is no measure of the mass while the train falls short
   // of its target on rail that has slid in this application: it asks for
   // more in vain. (Short with no slide, the reading may well be what is wrong.)
@@ -889,7 +890,7 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   const double mass_ratio = k.mode == Mode::adaptive
                                 ? adaptive_mass_ratio_
                                 : implied_mass_ratio(braking && !emergency, usable, sliding, u, ed_u, span_s);
-  supervise(in, braking, watched, watched && corrected, finite_or(mass_ratio, 1.0));
+  supervise(in, braking, emergency, watched, watched && corrected, finite_or(mass_ratio, 1.0));
   hold(in, braking, speed, speed_ok, u - ed_u, m);
   blend(in, braking, force, m, force_ratio, speed, speed_ok);
 

@@ -60,7 +60,7 @@ void BogieSupervision::start_from(std::size_t bogie, double pressure_pa) noexcep
   off_s_[bogie] = 0;
 }
 
-void BogieSupervision::update(bool braking, std::size_t bogies, const std::array<double, kMaxBogies>& targets_pa,
+void BogieSupervision::update(bool braking, bool emergency, std::size_t bogies, const std::array<double, kMaxBogies>& targets_pa,
                               const std::array<double, kMaxBogies>& measured_pa, const std::bitset<kMaxBogies>& measured,
                               const std::bitset<kMaxBogies>& dumping, const std::bitset<kMaxBogies>& wsp_active,
                               const std::bitset<kMaxBogies>& backup) noexcept {
@@ -119,11 +119,21 @@ void BogieSupervision::update(bool braking, std::size_t bogies, const std::array
     // transducer stuck at 230 kPa read within the band of the model rising
     // to 250 kPa 1.2 s into a stop, before the time was up, and its bogie
     // filled to the reservoir and slid unreported.
+    // An emergency's step asks more than that pilot gives at the model's
+    // pace where it is near the reservoir: behind the model, a reading that
+    // rises towards its target as fast is following too (judged without it,
+    // a train whose emergency needs 550-600 kPa has a bogie failed in most).
     auto& past = past_off_[b][converge_head_];
+    auto& past_measured = past_measured_[b][converge_head_];
     const double asked = targets_pa[b] - expected_[b];
     const bool beyond_target = ahead * asked > 0 && off > std::abs(asked) + c_.bogie_band_pa;
-    const bool closing = off < past - kClosingPa && !beyond_target;
+    const double still = targets_pa[b] - measured_pa[b];
+    const bool behind = -ahead * still > 0 && off <= std::abs(still);
+    const bool filling =
+        emergency && behind && (measured_pa[b] - past_measured) * std::copysign(1.0, still) >= kClosingPa;
+    const bool closing = (off < past - kClosingPa && !beyond_target) || filling;
     past = off;
+    past_measured = measured_pa[b];
     if (off <= c_.bogie_band_pa)
       off_s_[b] = 0;
     else if (!closing)

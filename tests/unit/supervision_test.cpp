@@ -132,11 +132,24 @@ struct Cylinder {
   }
 };
 
+// The bench's bogie unit on an emergency step, `slow` times slower: its pilot
+// fills towards the reservoir (900 kPa, 1 s), the cylinder follows it.
+struct EmergencyFill {
+  double slow = 1;
+  double pilot = 0;
+  Cylinder cylinder{.lag_s = 0.45 * slow};
+  double step(double target, int k) {
+    if (pilot < target) pilot = std::min(target, pilot + (900e3 - pilot) * (1 - std::exp(-kDt / (1.0 * slow))));
+    return cylinder.step(pilot, k);
+  }
+};
+
 struct Bogies {
   bc::BogieSupervision s{bc::SupervisionConfig{}, kDt};
   std::array<double, bc::kMaxBogies> target{}, measured{};
   std::bitset<bc::kMaxBogies> have = std::bitset<bc::kMaxBogies>().set(), dumping, wsp, backup;
-  void update(bool braking = true) { s.update(braking, 4, target, measured, have, dumping, wsp, backup); }
+  bool emergency = false;
+  void update(bool braking = true) { s.update(braking, emergency, 4, target, measured, have, dumping, wsp, backup); }
 };
 
 }  // namespace
@@ -164,16 +177,12 @@ TEST(BogieSupervision, ABogieThatFollowsThroughAStepAndARampIsNeverFailed) {
 // on the same step does not close, and is failed within a second.
 TEST(BogieSupervision, ASlowFillThatClosesOnTheModelIsNoFaultACutOutOnTheSameStepIs) {
   Bogies b;
-  constexpr double kSlow = 1.2;
-  double pilot = 0;
-  Cylinder cylinder{.lag_s = 0.45 * kSlow};
+  EmergencyFill fill{.slow = 1.2};
   double cut_out_failed_at = -1, worst_trail = 0;
   for (int k = 0; k < periods(6); ++k) {
     const double t = k * kDt;
-    const double target = 470e3;
-    if (pilot < target) pilot = std::min(target, pilot + (900e3 - pilot) * (1 - std::exp(-kDt / (1.0 * kSlow))));
-    b.target.fill(target);
-    b.measured.fill(cylinder.step(pilot, k));
+    b.target.fill(470e3);
+    b.measured.fill(fill.step(470e3, k));
     b.measured[1] = 0;  // cut out
     b.update();
     worst_trail = std::max(worst_trail, b.s.expected_pa(0) - b.measured[0]);
@@ -183,6 +192,33 @@ TEST(BogieSupervision, ASlowFillThatClosesOnTheModelIsNoFaultACutOutOnTheSameSte
   EXPECT_GT(worst_trail, 120e3);  // far beyond the 50 kPa band
   EXPECT_GT(cut_out_failed_at, 0);
   EXPECT_LT(cut_out_failed_at, 1.0);
+}
+
+// The same step to 580 kPa, where a train's emergency needs nearly the
+// largest pressure: near the reservoir the pilot fills slower still, and the
+// reading falls behind the model by more than the model closes. In emergency
+// a reading that rises towards its target at 50 kPa/s or more is following;
+// out of it (a step the model should have followed) it is failed. A cut-out
+// bogie is failed on it all the same.
+TEST(BogieSupervision, AnEmergencyFillNearTheReservoirIsFollowingACutOutOnItIsNot) {
+  for (const bool emergency : {true, false}) {
+    Bogies b;
+    b.emergency = emergency;
+    EmergencyFill fill{.slow = 1.2};
+    double failed_at = -1, cut_out_failed_at = -1;
+    for (int k = 0; k < periods(6); ++k) {
+      const double t = k * kDt;
+      b.target.fill(580e3);
+      b.measured.fill(fill.step(580e3, k));
+      b.measured[1] = 0;  // cut out
+      b.update();
+      if (failed_at < 0 && b.s.failed()[0]) failed_at = t;
+      if (cut_out_failed_at < 0 && b.s.failed()[1]) cut_out_failed_at = t;
+    }
+    EXPECT_EQ(failed_at < 0, emergency) << emergency;
+    EXPECT_GT(cut_out_failed_at, 0) << emergency;
+    EXPECT_LT(cut_out_failed_at, 1.0) << emergency;
+  }
 }
 
 TEST(BogieSupervision, ACutOutALeakAndABackupAreFailedWsPDumpsAreNot) {

@@ -123,7 +123,8 @@ class Controller {
   double commanded_decel(const CommandInput& cmd, double speed) const noexcept;
   // watched: the deceleration is judged; corrected_watched: and a correction
   // the mode makes (decel and pi after their delay) has reached the rail.
-  void supervise(const Inputs& in, bool braking, bool watched, bool corrected_watched, double mass_ratio) noexcept;
+  void supervise(const Inputs& in, bool braking, bool emergency, bool watched, bool corrected_watched,
+                 double mass_ratio) noexcept;
   // friction_decel: what the friction brake applied gives the train (u without ED).
   void hold(const Inputs& in, bool braking, double speed, bool speed_ok, double friction_decel,
             const Masses& m) noexcept;

@@ -65,7 +65,8 @@ class BogieSupervision {
   // targets_pa: what the gateway commanded last period; measured_pa and the
   // rest: this period's feedback of each bogie. dumping: its WSP flags a
   // slide now (and dumps); wsp_active: that, or it has not refilled since.
-  void update(bool braking, std::size_t bogies, const std::array<double, kMaxBogies>& targets_pa,
+  // emergency: the targets are an emergency's step.
+  void update(bool braking, bool emergency, std::size_t bogies, const std::array<double, kMaxBogies>& targets_pa,
               const std::array<double, kMaxBogies>& measured_pa, const std::bitset<kMaxBogies>& measured,
               const std::bitset<kMaxBogies>& dumping, const std::bitset<kMaxBogies>& wsp_active,
               const std::bitset<kMaxBogies>& backup) noexcept;
@@ -84,10 +85,11 @@ class BogieSupervision {
   std::size_t head_ = 0;
   std::array<double, kMaxBogies> expected_{}, off_s_{};
   std::array<double, kMaxBogies> unread_s_{};  // how long without a reading
-  // Closing: the distance to the model this many periods ago was larger by this.
+  // Closing: the distance to the model this many periods ago was larger by
+  // this, or the reading, behind the model, was as far short of where it is.
   static constexpr std::size_t kConvergeSlots = 10;
   static constexpr double kClosingPa = 5e3;
-  std::array<std::array<double, kConvergeSlots>, kMaxBogies> past_off_{};
+  std::array<std::array<double, kConvergeSlots>, kMaxBogies> past_off_{}, past_measured_{};
   std::size_t converge_head_ = 0;
   // A dump judged after this long: by then a cylinder at 30 kPa or more has
   // lost a third (the bench's dump, 0.25 s; its dumps last 0.12-0.22 s).
