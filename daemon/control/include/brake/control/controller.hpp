@@ -213,11 +213,11 @@ class Controller {
   };
   std::array<AdaptivePast, 4> adaptive_past_;
   double adaptive_past_due_s_ = 0;  // when the next is taken
+  // The failed bogies the estimates' u was made with: a bogie failed since
+  // was in u at its model's pressure, and what they learnt of k is partly its.
+  std::bitset<kMaxBogies> estimated_failed_;
   // In the other modes the same estimate, run beside the control for the
   // load's plausibility only: the paper's beta lumps a gradient with the mass.
-  // The failed bogies the estimates' u was made with: a bogie failed since
-  // was in u at its model's pressure, and what they learnt of k is its fault.
-  std::bitset<kMaxBogies> estimated_failed_;
   GainDisturbanceEstimator mass_estimator_;
   bool mass_estimating_ = false;
   double mass_restart_d_mps2_ = 0;  // the disturbance it starts from (restart_estimates)
