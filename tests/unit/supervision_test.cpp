@@ -132,18 +132,6 @@ struct Cylinder {
   }
 };
 
-// The bench's bogie unit on an emergency step, `slow` times slower: its pilot
-// fills towards the reservoir (900 kPa, 1 s), the cylinder follows it.
-struct EmergencyFill {
-  double slow = 1;
-  double pilot = 0;
-  Cylinder cylinder{.lag_s = 0.45 * slow};
-  double step(double target, int k) {
-    if (pilot < target) pilot = std::min(target, pilot + (900e3 - pilot) * (1 - std::exp(-kDt / (1.0 * slow))));
-    return cylinder.step(pilot, k);
-  }
-};
-
 struct Bogies {
   bc::BogieSupervision s{bc::SupervisionConfig{}, kDt};
   std::array<double, bc::kMaxBogies> target{}, measured{};
@@ -151,6 +139,35 @@ struct Bogies {
   bool emergency = false;
   void update(bool braking = true) { s.update(braking, emergency, 4, target, measured, have, dumping, wsp, backup); }
 };
+
+// An emergency step to target_pa: the bench's bogie unit, 1.2 times slower
+// (the fleet's scatter is 0.2), fills its pilot towards the reservoir
+// (900 kPa, 1 s) and the cylinder follows it; bogie 2 is cut out. When each
+// was failed (-1: never), and how far the first trailed its model.
+struct EmergencyStep {
+  double failed_at = -1, cut_out_failed_at = -1, worst_trail = 0;
+};
+
+EmergencyStep emergency_step(double target_pa, bool emergency) {
+  constexpr double kSlow = 1.2;
+  Bogies b;
+  b.emergency = emergency;
+  Cylinder cylinder{.lag_s = 0.45 * kSlow};
+  double pilot = 0;
+  EmergencyStep r;
+  for (int k = 0; k < periods(6); ++k) {
+    const double t = k * kDt;
+    if (pilot < target_pa) pilot = std::min(target_pa, pilot + (900e3 - pilot) * (1 - std::exp(-kDt / (1.0 * kSlow))));
+    b.target.fill(target_pa);
+    b.measured.fill(cylinder.step(pilot, k));
+    b.measured[1] = 0;  // cut out
+    b.update();
+    r.worst_trail = std::max(r.worst_trail, b.s.expected_pa(0) - b.measured[0]);
+    if (r.failed_at < 0 && b.s.failed()[0]) r.failed_at = t;  // failed is held until release
+    if (r.cut_out_failed_at < 0 && b.s.failed()[1]) r.cut_out_failed_at = t;
+  }
+  return r;
+}
 
 }  // namespace
 
@@ -176,22 +193,11 @@ TEST(BogieSupervision, ABogieThatFollowsThroughAStepAndARampIsNeverFailed) {
 // 300 healthy fleet trains had a bogie failed in emergency.) A cut-out bogie
 // on the same step does not close, and is failed within a second.
 TEST(BogieSupervision, ASlowFillThatClosesOnTheModelIsNoFaultACutOutOnTheSameStepIs) {
-  Bogies b;
-  EmergencyFill fill{.slow = 1.2};
-  double cut_out_failed_at = -1, worst_trail = 0;
-  for (int k = 0; k < periods(6); ++k) {
-    const double t = k * kDt;
-    b.target.fill(470e3);
-    b.measured.fill(fill.step(470e3, k));
-    b.measured[1] = 0;  // cut out
-    b.update();
-    worst_trail = std::max(worst_trail, b.s.expected_pa(0) - b.measured[0]);
-    ASSERT_FALSE(b.s.failed()[0]) << "at " << t << " s";
-    if (cut_out_failed_at < 0 && b.s.failed()[1]) cut_out_failed_at = t;
-  }
-  EXPECT_GT(worst_trail, 120e3);  // far beyond the 50 kPa band
-  EXPECT_GT(cut_out_failed_at, 0);
-  EXPECT_LT(cut_out_failed_at, 1.0);
+  const auto r = emergency_step(470e3, false);
+  EXPECT_LT(r.failed_at, 0);
+  EXPECT_GT(r.worst_trail, 120e3);  // far beyond the 50 kPa band
+  EXPECT_GT(r.cut_out_failed_at, 0);
+  EXPECT_LT(r.cut_out_failed_at, 1.0);
 }
 
 // The same step to 580 kPa, where a train's emergency needs nearly the
@@ -202,22 +208,10 @@ TEST(BogieSupervision, ASlowFillThatClosesOnTheModelIsNoFaultACutOutOnTheSameSte
 // bogie is failed on it all the same.
 TEST(BogieSupervision, AnEmergencyFillNearTheReservoirIsFollowingACutOutOnItIsNot) {
   for (const bool emergency : {true, false}) {
-    Bogies b;
-    b.emergency = emergency;
-    EmergencyFill fill{.slow = 1.2};
-    double failed_at = -1, cut_out_failed_at = -1;
-    for (int k = 0; k < periods(6); ++k) {
-      const double t = k * kDt;
-      b.target.fill(580e3);
-      b.measured.fill(fill.step(580e3, k));
-      b.measured[1] = 0;  // cut out
-      b.update();
-      if (failed_at < 0 && b.s.failed()[0]) failed_at = t;
-      if (cut_out_failed_at < 0 && b.s.failed()[1]) cut_out_failed_at = t;
-    }
-    EXPECT_EQ(failed_at < 0, emergency) << emergency;
-    EXPECT_GT(cut_out_failed_at, 0) << emergency;
-    EXPECT_LT(cut_out_failed_at, 1.0) << emergency;
+    const auto r = emergency_step(580e3, emergency);
+    EXPECT_EQ(r.failed_at < 0, emergency) << emergency;
+    EXPECT_GT(r.cut_out_failed_at, 0) << emergency;
+    EXPECT_LT(r.cut_out_failed_at, 1.0) << emergency;
   }
 }
 
