@@ -822,7 +822,9 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   estimated_failed_ = braking ? failed : std::bitset<kMaxBogies>{};
   // EP as the cylinders' model gives it from what was sent, not as measured:
   // the estimate is made in the units of what is sent, so that a cylinder that
-  // delivers less (a leak, the hold band) shows in k rather than hiding in u.
+  // delivers less (a leak, the hold band) shows in k rather than hiding in u;
+  // but one that is there early, ahead of the model, by what it delivers
+  // (BogieSupervision::delivered_pa).
   // A failed bogie gives what the redistribution counts (cut out: what it
   // measures; a transducer stuck high: nothing), and no more than was sent.
   // Nor does a bogie whose WSP has dumped, until it has refilled (dead time
@@ -830,7 +832,7 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   // would read as a weak train.
   double ep_expected = 0;
   for (std::size_t b = 0; b < t.bogie_count(); ++b) {
-    double pressure = bogie_supervision_.expected_pa(b);
+    double pressure = bogie_supervision_.delivered_pa(b);
     if (failed[b]) pressure = std::min(pressure, failed_bogie_pressure_pa(in.bogies[b], b));
     else if (since_bogie_slide_s_[b] < refill_s_)
       pressure = std::min(pressure, finite_or(in.bogies[b].cylinder_pressure_pa, 0.0));

@@ -74,6 +74,18 @@ void BogieSupervision::update(bool braking, bool emergency, std::size_t bogies, 
     history_[b][head_] = targets_pa[b];
     // The model of a bogie that works: the target a dead time ago, through the cylinder's lag.
     expected_[b] += (history_[b][delayed] - expected_[b]) * lag_gain_;
+    delivered_[b] = expected_[b];
+    const bool was_leading = leading_[b];
+    leading_[b] = false;
+    // Where the reading was 0.1 s ago, released or braking: a transducer
+    // stuck before the brake has not moved when it begins.
+    const double past_measured = past_measured_[b][converge_head_];
+    if (measured[b]) past_measured_[b][converge_head_] = measured_pa[b];
+    // Where the model has arrived, what the reading is off it: the
+    // transducer's offset and the hold band, not a lead of the cylinder.
+    const double asked = targets_pa[b] - expected_[b];
+    if (measured[b] && !wsp_active[b] && std::abs(asked) <= kLeadPa)
+      settled_off_pa_[b] = measured_pa[b] - expected_[b];
     if (!dumping[b]) dump_s_[b] = 0;
     if (!braking) {
       failed_[b] = false;
@@ -124,16 +136,21 @@ void BogieSupervision::update(bool braking, bool emergency, std::size_t bogies, 
     // rises towards its target as fast is following too (judged without it,
     // a train whose emergency needs 550-600 kPa has a bogie failed in most).
     auto& past = past_off_[b][converge_head_];
-    auto& past_measured = past_measured_[b][converge_head_];
-    const double asked = targets_pa[b] - expected_[b];
     const bool beyond_target = ahead * asked > 0 && off > std::abs(asked) + c_.bogie_band_pa;
     const double still = targets_pa[b] - measured_pa[b];
     const bool behind = -ahead * still > 0 && off <= std::abs(still);
     const bool filling =
         emergency && behind && (measured_pa[b] - past_measured) * std::copysign(1.0, still) >= kClosingPa;
     const bool closing = (off < past - kClosingPa && !beyond_target) || filling;
+    // A cylinder there before its model (delivered_pa): leading on the way
+    // to the target, once seen moving there, until the model has all but arrived.
+    const bool moving = (measured_pa[b] - past_measured) * std::copysign(1.0, asked) >= kClosingPa;
+    const double lead = ahead - settled_off_pa_[b];
+    leading_[b] = lead * asked > 0 && std::abs(lead) > kLeadPa && std::abs(asked) > kLeadPa && (was_leading || moving);
+    if (leading_[b])
+      delivered_[b] = std::clamp(expected_[b] + lead, std::min(expected_[b], targets_pa[b]),
+                                 std::max(expected_[b], targets_pa[b]));
     past = off;
-    past_measured = measured_pa[b];
     if (off <= c_.bogie_band_pa)
       off_s_[b] = 0;
     else if (!closing)

@@ -270,8 +270,8 @@ TEST(Adaptive, WithAMotorBogieCutOutEdStillFillsWhatThatBogieLacksInTheHandOver)
 // The fleet without its faults (plant/campaigns/fleet-healthy.toml): 1,000
 // trains, each with every deviation of service scattered, on -30..+30 per
 // mille. Issue 11's fleet goal holds on them: after the build-up within 0.10
-// to p99 (0.087), better than decel at p50, p95 and p99, and with no more
-// valve actions than nominal (358 against 359 at p50, fewer at p99). With
+// to p99 (0.069), better than decel at p50, p95 and p99, and with no more
+// valve actions than nominal (351 against 359 at p50, fewer at p99). With
 // the faults (fleet.toml) 20 of the 54 trains whose faults act in the brake
 // go beyond 0.10 in this mode, and every one in decel: a bogie or a traction
 // unit lost at once is answered only after the cylinders' dead time and lag.
@@ -306,6 +306,31 @@ TEST(Adaptive, OnTheFleetWithoutItsFaultsItHoldsATenthToP99AndWearsTheValvesNoMo
   EXPECT_LT(valves.p99, nominal_valves.p99);
 }
 
+// Cylinders that fill faster than the gateway's model of them
+// (plant/campaigns/cylinder-model.toml: 40 fleet trains at 0.6 and 0.8 x the
+// model's lag, at 30-140 km/h on -30..+30 per mille). A reading ahead of the
+// model on its way to the target is what the bogie delivers, and the
+// estimate counts it so (0.086 and 0.075 at worst after the build-up).
+// Counted at the model's pressure, the force they gave early read as a
+// train braking too hard, and after the build-up it fell short by up to
+// 0.159 and 0.114.
+TEST(Adaptive, CylindersFasterThanTheirModelLeaveNoShortfallAfterTheBuildUp) {
+  auto c = bpl::load_campaign(BRAKE_SOURCE_DIR "/plant/campaigns/cylinder-model.toml",
+                              BRAKE_SOURCE_DIR "/plant/scenarios", brake::config::GatewayConfig{});
+  c.modes = {bc::Mode::adaptive};
+  const auto results = bpl::run_campaign(c, {}, 2);
+  std::size_t judged = 0;
+  for (std::size_t i = 0; i < c.runs(); ++i) {
+    const double lag = std::stod(c.grid_text(0, c.grid_value(c.run(i), 0)));
+    if (lag > 0.9) continue;
+    ++judged;
+    const auto& m = results[i].metrics;
+    ASSERT_TRUE(m.stopped) << lag << " seed " << c.run(i).seed;
+    EXPECT_LE(std::abs(m.max_inst_decel_diff_after_buildup), 0.10) << lag << " seed " << c.run(i).seed;
+  }
+  EXPECT_EQ(judged, 80u);
+}
+
 // 60 m of wet rail: every axle slides, the WSP dumps, and the reference
 // speed carries on through the slide and catches up after it. Learning from
 // that, or from what the filters held of it, read as a weak train; so did the
@@ -315,7 +340,7 @@ TEST(Adaptive, OnTheFleetWithoutItsFaultsItHoldsATenthToP99AndWearsTheValvesNoMo
 // learns from rolling axles only, its filters start afresh after a slide,
 // and a bogie counts by what it measures until it has refilled (0.039-0.049).
 // Under WSP cycling the valve actions are chaotic from seed to seed (adaptive
-// 163-249, decel 158-210): they are judged summed (1,539 against 1,503).
+// 163-249, decel 158-210): they are judged summed (1,571 against 1,503).
 TEST(Adaptive, AfterAWetPatchTheTrainDoesNotOverBrakeOnTheDryRail) {
   unsigned adaptive_valves = 0, decel_valves = 0;
   for (unsigned seed = 1; seed <= 8; ++seed) {

@@ -285,6 +285,26 @@ TEST(Controller, WhileSlidingBetaHoldsByDefaultAndRisesOnlyUnderThePapersLiteral
   }
 }
 
+// The loop's cylinders follow their target at once through 0.3 s, ahead of
+// the model's 0.3 s dead time and 0.5 s lag. Weak pads (0.25 for 0.35) need
+// more force, and the correction gives more from when it is on, most of it
+// within 1.5 s. (Counting the cylinders at the model's pressure, their early
+// force read as a strong train: the correction took 0.30 m/s^2 away at
+// 0.8 s, and reached a third of what the pads need by 2 s.)
+TEST(Controller, AdaptiveGivesWeakPadsMoreForceFromTheStartWhereTheCylindersLeadTheirModel) {
+  PointMassLoop loop;
+  loop.config.control.mode = bc::Mode::adaptive;
+  loop.true_friction_motor = loop.true_friction_trailer = 0.25;
+  bc::Controller controller(loop.config);
+  double least = 0;
+  while (loop.time < 1.5) least = std::min(least, -brake_until(loop, controller, loop.time + 0.01));
+  const double at_1_5_s = -controller.outputs().status.beta_hat_final;
+  const double needed = -brake_until(loop, controller, 6);
+  EXPECT_GT(least, -1e-3);  // never less force than nominal
+  EXPECT_GT(needed, 0.3);
+  EXPECT_GT(at_1_5_s, 0.8 * needed);
+}
+
 // A wet patch early in the stop: no added force while an axle slides, and
 // no more than then for a while after; as the axles hold, the bound rises
 // and the correction goes on to what weak pads need.
@@ -293,16 +313,17 @@ TEST(Controller, AfterASlideTheAdaptiveCorrectionRecoversToTheForceWeakPadsNeed)
   loop.config.control.mode = bc::Mode::adaptive;
   loop.true_friction_motor = loop.true_friction_trailer = 0.25;
   bc::Controller controller(loop.config);
-  const double at_slide = -brake_until(loop, controller, 2.5);  // the correction, more force positive
+  constexpr double kSlideFromS = 1.0, kSlideToS = 2.0;
+  const double at_slide = -brake_until(loop, controller, kSlideFromS);  // the correction, more force positive
   ASSERT_GT(at_slide, 0.05) << "on, and still short of what the pads need";
   loop.sliding = true;
-  while (loop.time < 3.5) loop.advance(controller.step(loop.inputs()));
+  while (loop.time < kSlideToS) loop.advance(controller.step(loop.inputs()));
   loop.sliding = false;
   // slide_hold_s (1 s) and then the bound's rise: no more than it allows.
   const double rise = loop.config.control.adaptive_slide_recovery_mps3;
-  while (loop.time < 6) {
+  while (loop.time < kSlideToS + 2.5) {
     const auto& out = controller.step(loop.inputs());
-    ASSERT_LE(-out.status.beta_hat_final, at_slide + rise * (loop.time - 3.5) + 0.02) << loop.time;
+    ASSERT_LE(-out.status.beta_hat_final, at_slide + rise * (loop.time - kSlideToS) + 0.02) << loop.time;
     loop.advance(out);
   }
   while (loop.time < 12) loop.advance(controller.step(loop.inputs()));

@@ -327,6 +327,40 @@ TEST(BogieSupervision, AReadingBeyondItsTargetIsNoCylinderClosingOnItsModel) {
   EXPECT_LT(failed_at, 0.8);
 }
 
+// What a bogie delivers, for the estimates: the model's pressure, except
+// where its reading is ahead of the model on the way to the target and was
+// seen moving there (a cylinder faster than the model): then the reading,
+// no further than the target. A reading behind the model has not arrived;
+// a transducer stuck between the model and the target never moved.
+TEST(BogieSupervision, ACylinderAheadOfItsModelDeliversItsReadingALateOrStuckOneTheModel) {
+  Bogies b;
+  Cylinder fast{.lag_s = 0.1}, slow{.lag_s = 1.5};
+  double reading_at_half_s = 0, model_at_half_s = 0, delivered_at_half_s = 0, largest_step = 0, last = 0;
+  b.measured = {0, 0, 200e3, 0};  // released, bogie 2's transducer already stuck
+  for (int k = 0; k < periods(1); ++k) b.update(false);
+  for (int k = 0; k < periods(4); ++k) {
+    b.target.fill(400e3);
+    b.measured = {fast.step(400e3, k), slow.step(400e3, k), 200e3, 0};
+    b.update();
+    const double delivered = b.s.delivered_pa(0);
+    EXPECT_GE(delivered, b.s.expected_pa(0)) << k;
+    EXPECT_LE(delivered, 400e3) << k;
+    largest_step = std::max(largest_step, std::abs(delivered - last));
+    last = delivered;
+    if (k == periods(0.5)) {
+      reading_at_half_s = b.measured[0];
+      model_at_half_s = b.s.expected_pa(0);
+      delivered_at_half_s = delivered;
+    }
+    EXPECT_EQ(b.s.delivered_pa(1), b.s.expected_pa(1)) << k;
+    EXPECT_EQ(b.s.delivered_pa(2), b.s.expected_pa(2)) << k;
+  }
+  EXPECT_DOUBLE_EQ(delivered_at_half_s, reading_at_half_s);
+  EXPECT_GT(reading_at_half_s, model_at_half_s + 200e3);
+  EXPECT_DOUBLE_EQ(last, b.s.expected_pa(0));  // arrived: the model again
+  EXPECT_LT(largest_step, 50e3);  // the fast reading moves up to 40 kPa in a period, the lead's band is 10
+}
+
 TEST(LoadPlausibility, ALoopNeedingMoreThanTheMarginMoreForceThanTheReadingSaysIsLatchedUntilStandstill) {
   const bc::SupervisionConfig c;  // 25 % for 3 s
   bc::LoadPlausibility p(c, kDt);

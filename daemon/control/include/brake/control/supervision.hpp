@@ -74,6 +74,13 @@ class BogieSupervision {
   void start_from(std::size_t bogie, double pressure_pa) noexcept;
   const std::bitset<kMaxBogies>& failed() const noexcept { return failed_; }
   double expected_pa(std::size_t bogie) const noexcept { return expected_[bogie]; }
+  // What the bogie gives, for the estimates: the model's pressure, or its
+  // reading while that leads the model on the way to the target (seen
+  // moving there, by more than kLeadPa beyond what it read off the model
+  // when both last stood still), no further than the target, until the
+  // model has all but arrived. A cylinder faster than the model has given
+  // that force; one behind it has not, whatever the reason.
+  double delivered_pa(std::size_t bogie) const noexcept { return delivered_[bogie]; }
 
  private:
   static constexpr std::size_t kDelaySlots = 128;  // dead times up to 1.28 s at 10 ms
@@ -83,12 +90,13 @@ class BogieSupervision {
   double lag_gain_;
   std::array<std::array<double, kDelaySlots>, kMaxBogies> history_{};
   std::size_t head_ = 0;
-  std::array<double, kMaxBogies> expected_{}, off_s_{};
+  std::array<double, kMaxBogies> expected_{}, delivered_{}, settled_off_pa_{}, off_s_{};
   std::array<double, kMaxBogies> unread_s_{};  // how long without a reading
   // Closing: the distance to the model this many periods ago was larger by
   // this, or the reading, behind the model, was as far short of where it is.
   static constexpr std::size_t kConvergeSlots = 10;
   static constexpr double kClosingPa = 5e3;
+  static constexpr double kLeadPa = 10e3;  // a lead on the model beyond the bogie units' hold band
   std::array<std::array<double, kConvergeSlots>, kMaxBogies> past_off_{}, past_measured_{};
   std::size_t converge_head_ = 0;
   // A dump judged after this long: by then a cylinder at 30 kPa or more has
@@ -100,7 +108,7 @@ class BogieSupervision {
   std::array<double, kMaxBogies> dump_s_{}, dump_from_pa_{};
   std::array<bool, kMaxBogies> dump_fell_{};
   std::array<int, kMaxBogies> dumps_unanswered_{};
-  std::bitset<kMaxBogies> failed_;
+  std::bitset<kMaxBogies> failed_, leading_;
 };
 
 // The load reading against the mass the closed loop brakes as: when the train
