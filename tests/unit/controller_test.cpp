@@ -290,7 +290,7 @@ TEST(Controller, WhileSlidingBetaHoldsByDefaultAndRisesOnlyUnderThePapersLiteral
 // more force, and the correction gives more from when it is on, most of it
 // within 1.5 s. (Counting the cylinders at the model's pressure, their early
 // force read as a strong train: the correction took 0.30 m/s^2 away at
-// 0.8 s, and reached a third of what the pads need by 2 s.)
+// 0.8 s, and gave under half of what the pads need by 2 s.)
 TEST(Controller, AdaptiveGivesWeakPadsMoreForceFromTheStartWhereTheCylindersLeadTheirModel) {
   PointMassLoop loop;
   loop.config.control.mode = bc::Mode::adaptive;
