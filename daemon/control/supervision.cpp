@@ -139,12 +139,15 @@ void BogieSupervision::update(bool braking, bool emergency, std::size_t bogies, 
     const bool beyond_target = ahead * asked > 0 && off > std::abs(asked) + c_.bogie_band_pa;
     const double still = targets_pa[b] - measured_pa[b];
     const bool behind = -ahead * still > 0 && off <= std::abs(still);
-    const bool filling =
-        emergency && behind && (measured_pa[b] - past_measured) * std::copysign(1.0, still) >= kClosingPa;
+    // The reading rose (or fell) by kClosingPa within 0.1 s, the way of `direction`.
+    const auto moved_towards = [&](double direction) {
+      return (measured_pa[b] - past_measured) * std::copysign(1.0, direction) >= kClosingPa;
+    };
+    const bool filling = emergency && behind && moved_towards(still);
     const bool closing = (off < past - kClosingPa && !beyond_target) || filling;
     // A cylinder there before its model (delivered_pa): leading on the way
     // to the target, once seen moving there, until the model has all but arrived.
-    const bool moving = (measured_pa[b] - past_measured) * std::copysign(1.0, asked) >= kClosingPa;
+    const bool moving = moved_towards(asked);
     const double lead = ahead - settled_off_pa_[b];
     leading_[b] = lead * asked > 0 && std::abs(lead) > kLeadPa && std::abs(asked) > kLeadPa && (was_leading || moving);
     if (leading_[b])
