@@ -16,9 +16,11 @@ void HoldingBrake::update(const Inputs& in) noexcept {
   rest_in_s_ -= dt_;
   const bool friction_holds = in.friction_decel_mps2 >= kHoldingShare * in.decel_mps2;
   pressure_due_ = pressure_due_ || !in.braking || !friction_holds || in.speed_mps <= 0 || rest_in_s_ <= 0;
-  // Once at rest, a held train that moves is rolling back.
-  if (in.speed_mps <= c_.rollback_mps) at_rest_ = true;
-  else if (at_rest_) rollback_ = true;
+  // Once at rest, a held train that moves is rolling back. At rest below half
+  // the roll-back speed: a train that still slows through that speed is not
+  // moving again when its reading's noise crosses it.
+  if (in.speed_mps <= 0.5 * c_.rollback_mps) at_rest_ = true;
+  else if (at_rest_ && in.speed_mps > c_.rollback_mps) rollback_ = true;
   if (!in.traction_requested) {
     requested_s_ = 0;
     return;

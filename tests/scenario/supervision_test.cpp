@@ -510,6 +510,23 @@ TEST(HoldingBrake, WhereTheBrakeAppliedCouldNotHoldTheTrainItsPressureIsSentOnTh
   }
 }
 
+TEST(HoldingBrake, ATrainThatComesToRestWithoutMovingBackIsNotReportedAsRollingBack) {
+  // Nominal on weak pads down 35 per mille (one of the paper envelope's
+  // corners): the train slows to rest through 0.1 km/h with its reference
+  // speed's noise about it. Taken as at rest below that speed, it was
+  // reported as rolling back, and braked at full service, without moving back.
+  const auto s = bpl::parse_scenario(
+      "name = \"downhill-weak-pads\"\n[train]\nload = \"AW0\"\ninitial_speed_kmh = 140\ned_enabled = true\n"
+      "[track]\ngradient_per_mille = -35\n[friction]\nconstant = 0.25\n[sensors]\npressure_gain = 1.08\n"
+      "ed_feedback_gain = 1.12\n[command]\nmode = \"service\"\n",
+      "downhill-weak-pads.toml");
+  const auto r = run(s, bc::Mode::nominal);
+  ASSERT_TRUE(r.metrics.stopped);
+  EXPECT_TRUE(r.holding_at_end);
+  EXPECT_EQ(r.metrics.rolled_back_m, 0.0);
+  EXPECT_FALSE(r.rollback);
+}
+
 TEST(HoldingBrake, AHoldTooWeakForTheGradientRollsBackIsReportedAndBrakedAtFullService) {
   // A holding pressure of 5 % of full service cannot hold 0.34 m/s^2 of gravity.
   brake::config::GatewayConfig weak;

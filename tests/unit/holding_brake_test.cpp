@@ -73,6 +73,25 @@ TEST(HoldingBrake, MovingOnceAtRestIsARollBackUntilTractionIsAskedFor) {
   EXPECT_FALSE(h.rollback());         // the driver acts
 }
 
+// The reference speed of a train slowing through 0.1 km/h scatters about it
+// (0.003 m/s a sample): a reading below it and the next above is the noise of
+// a train still slowing, not one moving again. Taken as at rest below
+// 0.1 km/h, 14 of the paper envelope's nominal stops were reported as rolling
+// back and braked at full service, none having moved backwards.
+TEST(HoldingBrake, ATrainSlowingThroughTheRollBackSpeedIsNotRollingBack) {
+  bc::HoldingBrake h(bc::HoldingConfig{}, kDt);  // roll-back above 0.1 km/h (0.028 m/s)
+  for (const double speed : {0.030, 0.027, 0.0285, 0.026, 0.029, 0.020, 0.016, 0.012}) {
+    h.update(flat(true, speed, false, 0, 0));
+    EXPECT_FALSE(h.rollback()) << speed;
+  }
+  // Come to rest below half that speed, the train that moves again is rolling back.
+  h.update(flat(true, 0.0, false, 0, 0));
+  h.update(flat(true, 0.02, false, 0, 0));
+  EXPECT_FALSE(h.rollback());
+  h.update(flat(true, 0.03, false, 0, 0));
+  EXPECT_TRUE(h.rollback());
+}
+
 TEST(HoldingBrake, ItsPressureIsSentAtRestOrOnTheHoldWhereTheBrakeAppliedCouldNotHoldTheTrain) {
   // Held at 0.4 km/h slowing at 0.2 m/s^2: the pressure is due at rest, 0.56 s on.
   bc::HoldingBrake h(bc::HoldingConfig{}, kDt);
