@@ -30,7 +30,8 @@ Controller::Controller(const Config& config)
       decel_supervision_(config.supervision, config.control.period_s),
       bogie_supervision_(config.supervision, config.control.period_s),
       load_plausibility_(config.supervision, config.control.period_s),
-      holding_(config.holding, config.control.period_s),
+      holding_(config.holding, config.control.period_s, config.supervision.cylinder_dead_time_s,
+               config.supervision.cylinder_tau_s),
       speed_noise_(config.control.period_s, kSpeedNoiseMemoryS),
       cylinder_lead_s_(config.supervision.cylinder_dead_time_s + config.supervision.cylinder_tau_s),
       refill_s_(config.supervision.cylinder_dead_time_s + 3 * config.supervision.cylinder_tau_s),
@@ -440,7 +441,8 @@ void Controller::hold(const Inputs& in, bool braking, double speed, bool speed_o
                      .friction_decel_mps2 = friction_decel,
                      .traction_requested = in.command.valid && in.command.traction_request,
                      .tractive_n = tractive,
-                     .needed_n = m.static_total_kg * std::max(0.0, holding_beta_)});
+                     .needed_n = m.static_total_kg * std::max(0.0, holding_beta_),
+                     .holding_decel_mps2 = t.full_service_decel(0.0) * config_.holding.pressure_fraction});
   else
     holding_.without_speed();
   hold_floor_pa_.fill(0);

@@ -1,5 +1,8 @@
 #include "brake/control/holding_brake.hpp"
 
+#include <cmath>
+#include <limits>
+
 namespace brake::control {
 
 void HoldingBrake::update(const Inputs& in) noexcept {
@@ -14,8 +17,7 @@ void HoldingBrake::update(const Inputs& in) noexcept {
     return;
   }
   rest_in_s_ -= dt_;
-  const bool friction_holds = in.friction_decel_mps2 >= kHoldingShare * in.decel_mps2;
-  pressure_due_ = pressure_due_ || !in.braking || !friction_holds || in.speed_mps <= 0 || rest_in_s_ <= 0;
+  pressure_due_ = pressure_due_ || !in.braking || in.speed_mps <= 0 || rest_in_s_ <= lead_s(in);
   // Once at rest, a held train that moves is rolling back. At rest below half
   // the roll-back speed: a train that still slows through that speed is not
   // moving again when its reading's noise crosses it.
@@ -31,6 +33,18 @@ void HoldingBrake::update(const Inputs& in) noexcept {
   requested_s_ += dt_;
   if (in.braking) return;  // a brake demand still stands: traction waits for its release
   if (in.tractive_n >= in.needed_n || requested_s_ >= c_.release_time_s) holding_ = false;
+}
+
+double HoldingBrake::lead_s(const Inputs& in) const noexcept {
+  const double friction = in.friction_decel_mps2;
+  if (friction >= kHoldingShare * in.decel_mps2) return 0;
+  // What the cylinders must add by rest: the gradient's pull (what the train
+  // slows at beyond that brake) with a fifth to spare, less that brake.
+  const double lacking = kGainMargin * (in.decel_mps2 - friction) - friction;
+  const double room = in.holding_decel_mps2 - friction;
+  if (lacking <= 0) return dead_time_s_;
+  if (lacking >= room) return std::numeric_limits<double>::infinity();
+  return dead_time_s_ - 2 * tau_s_ * std::log(1 - lacking / room);
 }
 
 }  // namespace brake::control

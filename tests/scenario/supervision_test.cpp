@@ -496,6 +496,28 @@ TEST(HoldingBrake, OnTheFlatItsPressureArrivesAtRestNotBeforeIt) {
   }
 }
 
+TEST(HoldingBrake, OnAGentleUphillItsPressureArrivesAsTheTrainComesToRest) {
+  // 5 and 15 per mille up: the friction brake applied at a fifth of full
+  // service is short of holding the train against the gradient's pull, by
+  // less than the holding pressure adds. Sent on the hold, that pressure
+  // reached the cylinders up to 0.45 s before rest, and adaptive's stop
+  // ended 0.227 (5) and 0.138 (15) over its target; sent a dead time and the
+  // fill of what that brake lacks ahead of rest, 0.077 and 0.083.
+  for (const int gradient : {5, 15}) {
+    const auto s = low_level_stop("[track]\ngradient_per_mille = " + std::to_string(gradient) + "\n");
+    for (auto mode : {bc::Mode::nominal, bc::Mode::decel, bc::Mode::adaptive}) {
+      const auto r = run(s, mode);
+      ASSERT_TRUE(r.metrics.stopped);
+      EXPECT_TRUE(r.holding_at_end);
+      EXPECT_FALSE(r.rollback) << gradient << " " << bc::mode_name(mode);
+      EXPECT_LT(r.metrics.rolled_back_m, 0.01) << gradient << " " << bc::mode_name(mode);
+      if (mode == bc::Mode::adaptive) {
+        EXPECT_LE(std::abs(r.metrics.max_inst_decel_diff_after_buildup), 0.10) << gradient;
+      }
+    }
+  }
+}
+
 TEST(HoldingBrake, WhereTheBrakeAppliedCouldNotHoldTheTrainItsPressureIsSentOnTheHold) {
   // 30 per mille uphill does most of a fifth of full service: the friction
   // brake applied at rest is less than the gradient's pull. Sent only at

@@ -135,7 +135,7 @@ TEST(Campaign, OfZeroRunsIsAnErrorNamingWhatIsEmpty) {
 TEST(Campaign, TheShippedCampaignsParse) {
   for (const auto& [name, runs] : {std::pair{"paper-envelope", 12960u}, std::pair{"fleet", 3000u},
                                    std::pair{"fleet-healthy", 3000u}, std::pair{"poor-rail", 405u},
-                                   std::pair{"cylinder-model", 720u}}) {
+                                   std::pair{"cylinder-model", 720u}, std::pair{"service-levels", 600u}}) {
     const auto c = bpl::load_campaign(BRAKE_SOURCE_DIR "/plant/campaigns/" + std::string(name) + ".toml", kScenarios,
                                       brake::config::GatewayConfig{});
     EXPECT_EQ(c.runs(), runs) << name;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "brake/control/holding_brake.hpp"
 
@@ -12,6 +13,8 @@ namespace bc = brake::control;
 namespace {
 constexpr double kDt = 0.01;
 constexpr double kDecel = 0.5;
+constexpr double kDeadTimeS = 0.3, kTauS = 0.5;  // the cylinders' model
+constexpr double kHoldingDecel = 0.66;           // 70 % of a full service of 0.94 m/s^2 at rest
 
 // On the flat the friction brake does all the braking.
 bc::HoldingBrake::Inputs flat(bool braking, double speed_mps, bool traction_requested, double tractive_n,
@@ -22,12 +25,26 @@ bc::HoldingBrake::Inputs flat(bool braking, double speed_mps, bool traction_requ
           .friction_decel_mps2 = decel_mps2,
           .traction_requested = traction_requested,
           .tractive_n = tractive_n,
-          .needed_n = needed_n};
+          .needed_n = needed_n,
+          .holding_decel_mps2 = kHoldingDecel};
+}
+
+// Held at `speed` slowing at `decel`, the friction brake giving `friction` of
+// it: how long after the hold the holding pressure is due.
+double due_after_s(double speed, double decel, double friction) {
+  bc::HoldingBrake h(bc::HoldingConfig{}, kDt, kDeadTimeS, kTauS);
+  for (int k = 0; k < 1000; ++k, speed = std::max(0.0, speed - decel * kDt)) {
+    auto in = flat(true, speed, false, 0, 0, decel);
+    in.friction_decel_mps2 = friction;
+    h.update(in);
+    if (h.pressure_due()) return k * kDt;
+  }
+  return -1;
 }
 }  // namespace
 
 TEST(HoldingBrake, HoldsAfterTheReleaseUntilTractionThatCarriesTheTrain) {
-  bc::HoldingBrake h(bc::HoldingConfig{}, kDt);
+  bc::HoldingBrake h(bc::HoldingConfig{}, kDt, kDeadTimeS, kTauS);
   h.update(flat(true, 2.0, false, 0, 30e3));
   EXPECT_FALSE(h.holding());  // moving: not yet
   h.update(flat(true, 0.1, false, 0, 30e3));
@@ -43,21 +60,21 @@ TEST(HoldingBrake, HoldsAfterTheReleaseUntilTractionThatCarriesTheTrain) {
 }
 
 TEST(HoldingBrake, WithoutAReportOfTractiveEffortTheHoldGivesWayAfterTheReleaseTime) {
-  bc::HoldingBrake h(bc::HoldingConfig{}, kDt);  // 3 s
+  bc::HoldingBrake h(bc::HoldingConfig{}, kDt, kDeadTimeS, kTauS);  // 3 s
   h.update(flat(true, 0, false, 0, 30e3));
   for (int k = 0; k < 290; ++k) h.update(flat(false, 0, true, 0, 30e3));
   EXPECT_TRUE(h.holding());
   for (int k = 0; k < 20; ++k) h.update(flat(false, 0, true, 0, 30e3));
   EXPECT_FALSE(h.holding());
   // A demand that still stands keeps the hold, traction or not.
-  bc::HoldingBrake demanded(bc::HoldingConfig{}, kDt);
+  bc::HoldingBrake demanded(bc::HoldingConfig{}, kDt, kDeadTimeS, kTauS);
   demanded.update(flat(true, 0, false, 0, 0));
   for (int k = 0; k < 1000; ++k) demanded.update(flat(true, 0, true, 1e6, 0));
   EXPECT_TRUE(demanded.holding());
 }
 
 TEST(HoldingBrake, MovingOnceAtRestIsARollBackUntilTractionIsAskedFor) {
-  bc::HoldingBrake h(bc::HoldingConfig{}, kDt);
+  bc::HoldingBrake h(bc::HoldingConfig{}, kDt, kDeadTimeS, kTauS);
   h.update(flat(true, 0.12, false, 0, 0));  // held while still rolling to a stop: no roll-back
   h.update(flat(true, 0.05, false, 0, 0));
   EXPECT_FALSE(h.rollback());
@@ -79,7 +96,7 @@ TEST(HoldingBrake, MovingOnceAtRestIsARollBackUntilTractionIsAskedFor) {
 // 0.1 km/h, 14 of the paper envelope's nominal stops were reported as rolling
 // back and braked at full service, none having moved backwards.
 TEST(HoldingBrake, ATrainSlowingThroughTheRollBackSpeedIsNotRollingBack) {
-  bc::HoldingBrake h(bc::HoldingConfig{}, kDt);  // roll-back above 0.1 km/h (0.028 m/s)
+  bc::HoldingBrake h(bc::HoldingConfig{}, kDt, kDeadTimeS, kTauS);  // roll-back above 0.1 km/h (0.028 m/s)
   for (const double speed : {0.030, 0.027, 0.0285, 0.026, 0.029, 0.020, 0.016, 0.012}) {
     h.update(flat(true, speed, false, 0, 0));
     EXPECT_FALSE(h.rollback()) << speed;
@@ -94,7 +111,7 @@ TEST(HoldingBrake, ATrainSlowingThroughTheRollBackSpeedIsNotRollingBack) {
 
 TEST(HoldingBrake, ItsPressureIsSentAtRestOrOnTheHoldWhereTheBrakeAppliedCouldNotHoldTheTrain) {
   // Held at 0.4 km/h slowing at 0.2 m/s^2: the pressure is due at rest, 0.56 s on.
-  bc::HoldingBrake h(bc::HoldingConfig{}, kDt);
+  bc::HoldingBrake h(bc::HoldingConfig{}, kDt, kDeadTimeS, kTauS);
   double speed = 0.4 / 3.6;
   int due_at = -1;
   for (int k = 0; k < 100 && due_at < 0; ++k, speed = std::max(0.0, speed - 0.2 * kDt)) {
@@ -104,34 +121,37 @@ TEST(HoldingBrake, ItsPressureIsSentAtRestOrOnTheHoldWhereTheBrakeAppliedCouldNo
   }
   EXPECT_NEAR(due_at * kDt, 0.4 / 3.6 / 0.2, 0.015);
   // A train that creeps without slowing is held by when it would have come to rest ...
-  bc::HoldingBrake creeping(bc::HoldingConfig{}, kDt);
+  bc::HoldingBrake creeping(bc::HoldingConfig{}, kDt, kDeadTimeS, kTauS);
   int k = 0;
   for (; k < 1000 && !creeping.pressure_due(); ++k) creeping.update(flat(true, 0.1, false, 0, 0, 0.1));
   EXPECT_NEAR(k * kDt, 0.1 / 0.1, 0.015);
   // ... and a released demand, or a lost speed, sends it at once.
-  bc::HoldingBrake released(bc::HoldingConfig{}, kDt);
+  bc::HoldingBrake released(bc::HoldingConfig{}, kDt, kDeadTimeS, kTauS);
   released.update(flat(true, 0.12, false, 0, 0, 0.2));
   EXPECT_FALSE(released.pressure_due());
   released.update(flat(false, 0.11, false, 0, 0, 0.2));
   EXPECT_TRUE(released.pressure_due());
-  bc::HoldingBrake blind(bc::HoldingConfig{}, kDt);
+  bc::HoldingBrake blind(bc::HoldingConfig{}, kDt, kDeadTimeS, kTauS);
   blind.update(flat(true, 0.12, false, 0, 0, 0.2));
   blind.without_speed();
   EXPECT_TRUE(blind.pressure_due());
-  // Uphill the gradient does most of the braking: 0.3 m/s^2 of it, the
-  // friction brake 0.1. At rest that brake cannot hold the train against the
-  // gradient's pull, so the pressure is sent on the hold; at 0.2 of 0.3 it can.
-  auto uphill = flat(true, 0.12, false, 0, 0, 0.3);
-  uphill.friction_decel_mps2 = 0.1;
-  bc::HoldingBrake steep(bc::HoldingConfig{}, kDt);
-  steep.update(uphill);
-  EXPECT_TRUE(steep.pressure_due());
-  uphill.friction_decel_mps2 = 0.2;
-  bc::HoldingBrake gentle(bc::HoldingConfig{}, kDt);
-  gentle.update(uphill);
-  EXPECT_FALSE(gentle.pressure_due());
+  // Uphill the gradient does part of the braking. At rest the friction brake
+  // applied must hold the train against the gradient's pull, what the train
+  // slows at beyond it, with a fifth to spare; the holding pressure makes up
+  // what it lacks. Held at 0.4 km/h slowing at 0.2 m/s^2, rest is 0.56 s on.
+  const double rest_s = 0.4 / 3.6 / 0.2;
+  // The friction brake 0.12 of it: it holds the train, and the pressure is due at rest.
+  EXPECT_NEAR(due_after_s(0.4 / 3.6, 0.2, 0.12), rest_s, 0.015);
+  // 0.11, 0.55 of it: short of 0.6, but a fifth over the pull of 0.09 it
+  // lacks nothing; due a dead time before rest, to arrive at rest.
+  EXPECT_NEAR(due_after_s(0.4 / 3.6, 0.2, 0.11), rest_s - kDeadTimeS, 0.015);
+  // 0.08: it lacks 1.2 * 0.12 - 0.08 = 0.064 of 0.58 the holding pressure adds;
+  // due a dead time and twice the lag that takes to fill (0.12 s) before rest.
+  EXPECT_NEAR(due_after_s(0.4 / 3.6, 0.2, 0.08), rest_s - kDeadTimeS - 2 * kTauS * -std::log(1 - 0.064 / 0.58), 0.015);
+  // 0.1 of 0.3 from 0.43 km/h: rest is 0.4 s on, less than the fill takes: due on the hold.
+  EXPECT_EQ(due_after_s(0.12, 0.3, 0.1), 0.0);
   // Never without a hold.
-  bc::HoldingBrake moving(bc::HoldingConfig{}, kDt);
+  bc::HoldingBrake moving(bc::HoldingConfig{}, kDt, kDeadTimeS, kTauS);
   moving.update(flat(true, 2.0, false, 0, 0, 0.2));
   moving.without_speed();
   EXPECT_FALSE(moving.pressure_due());

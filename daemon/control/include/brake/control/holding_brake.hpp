@@ -13,15 +13,21 @@
 // rest by the reference speed (below the phonic wheels' resolution, a
 // prediction), or when the demand is released; until it arrives that brake
 // holds the train. Where it does not (an uphill does much of the braking),
-// the pressure is sent on the hold: else the train would roll back until it
-// has arrived.
+// it is sent so that by rest the cylinders have made up what that brake
+// lacks against the gradient's pull: a dead time ahead of rest, and as long
+// again as twice their lag takes to give that (a step this large fills
+// slower than their model, the pilot towards the reservoir). Where they
+// cannot make it up, on the hold.
 #include "brake/control/train_config.hpp"
 
 namespace brake::control {
 
 class HoldingBrake {
  public:
-  HoldingBrake(const HoldingConfig& config, double period_s) noexcept : c_(config), dt_(period_s) {}
+  // cylinder_dead_time_s, cylinder_tau_s: how the cylinders follow what is sent (SupervisionConfig).
+  HoldingBrake(const HoldingConfig& config, double period_s, double cylinder_dead_time_s,
+               double cylinder_tau_s) noexcept
+      : c_(config), dt_(period_s), dead_time_s_(cylinder_dead_time_s), tau_s_(cylinder_tau_s) {}
   struct Inputs {
     bool braking = false;     // a brake demand this period
     double speed_mps = 0;
@@ -30,6 +36,7 @@ class HoldingBrake {
     bool traction_requested = false;
     double tractive_n = 0;    // what the traction units report
     double needed_n = 0;      // the force that holds the train on its gradient
+    double holding_decel_mps2 = 0;  // what the holding pressure's friction brake gives the train
   };
   void update(const Inputs& in) noexcept;
   // No speed this period: the hold stays, and a train not known to roll is held with its pressure.
@@ -41,12 +48,16 @@ class HoldingBrake {
  private:
   HoldingConfig c_;
   double dt_;
+  double dead_time_s_, tau_s_;
   bool holding_ = false;
   bool pressure_due_ = false;
   // Moving, the train slows at brake + gradient; at rest the brake must
   // give the gradient's pull: at least half, and a fifth more for its gain
   // (the pads, the load reading).
   static constexpr double kHoldingShare = 0.6;
+  static constexpr double kGainMargin = 1.2;
+  // When the pressure is sent, ahead of the predicted rest.
+  double lead_s(const Inputs& in) const noexcept;
   double rest_in_s_ = 0;    // at the deceleration it was held at: a train that creeps is held by then
   bool rollback_ = false;
   bool at_rest_ = false;    // held and come to rest: from now on, moving is rolling back
