@@ -110,16 +110,10 @@ TEST(HoldingBrake, ATrainSlowingThroughTheRollBackSpeedIsNotRollingBack) {
 }
 
 TEST(HoldingBrake, ItsPressureIsSentAtRestOrOnTheHoldWhereTheBrakeAppliedCouldNotHoldTheTrain) {
-  // Held at 0.4 km/h slowing at 0.2 m/s^2: the pressure is due at rest, 0.56 s on.
-  bc::HoldingBrake h(bc::HoldingConfig{}, kDt, kDeadTimeS, kTauS);
-  double speed = 0.4 / 3.6;
-  int due_at = -1;
-  for (int k = 0; k < 100 && due_at < 0; ++k, speed = std::max(0.0, speed - 0.2 * kDt)) {
-    h.update(flat(true, speed, false, 0, 0, 0.2));
-    EXPECT_TRUE(h.holding());
-    if (h.pressure_due()) due_at = k;
-  }
-  EXPECT_NEAR(due_at * kDt, 0.4 / 3.6 / 0.2, 0.015);
+  // Held at 0.4 km/h slowing at 0.2 m/s^2, rest is 0.56 s on. On the flat
+  // the friction brake holds the train at rest: the pressure is due then.
+  const double rest_s = 0.4 / 3.6 / 0.2;
+  EXPECT_NEAR(due_after_s(0.4 / 3.6, 0.2, 0.2), rest_s, 0.015);
   // A train that creeps without slowing is held by when it would have come to rest ...
   bc::HoldingBrake creeping(bc::HoldingConfig{}, kDt, kDeadTimeS, kTauS);
   int k = 0;
@@ -138,9 +132,8 @@ TEST(HoldingBrake, ItsPressureIsSentAtRestOrOnTheHoldWhereTheBrakeAppliedCouldNo
   // Uphill the gradient does part of the braking. At rest the friction brake
   // applied must hold the train against the gradient's pull, what the train
   // slows at beyond it, with a fifth to spare; the holding pressure makes up
-  // what it lacks. Held at 0.4 km/h slowing at 0.2 m/s^2, rest is 0.56 s on.
-  const double rest_s = 0.4 / 3.6 / 0.2;
-  // The friction brake 0.12 of it: it holds the train, and the pressure is due at rest.
+  // what it lacks. The friction brake 0.12 of 0.2, 0.6 of it: it holds the
+  // train, and the pressure is due at rest.
   EXPECT_NEAR(due_after_s(0.4 / 3.6, 0.2, 0.12), rest_s, 0.015);
   // 0.11, 0.55 of it: short of 0.6, but a fifth over the pull of 0.09 it
   // lacks nothing; due a dead time before rest, to arrive at rest.
