@@ -432,6 +432,8 @@ void Controller::hold(const Inputs& in, bool braking, double speed, bool speed_o
   double tractive = 0;
   for (std::size_t c = 0; c < t.car_count; ++c)
     if (t.cars[c].motor && in.ed[c].valid) tractive += std::max(0.0, finite_or(in.ed[c].tractive_n, 0.0));
+  // What the holding pressure gives the train: the friction brake at that fraction of full service at rest.
+  const double holding_decel = t.full_service_decel(0.0) * config_.holding.pressure_fraction;
   // Without a speed the train is not known to stand: it holds nothing new (a
   // hold in place stays, and its roll-back watch waits for the speed).
   if (speed_ok)
@@ -442,15 +444,14 @@ void Controller::hold(const Inputs& in, bool braking, double speed, bool speed_o
                      .traction_requested = in.command.valid && in.command.traction_request,
                      .tractive_n = tractive,
                      .needed_n = m.static_total_kg * std::max(0.0, holding_beta_),
-                     .holding_decel_mps2 = t.full_service_decel(0.0) * config_.holding.pressure_fraction});
+                     .holding_decel_mps2 = holding_decel});
   else
     holding_.without_speed();
   hold_floor_pa_.fill(0);
   if (holding_.pressure_due()) {
-    const double decel = t.full_service_decel(0.0) * config_.holding.pressure_fraction;
     for (std::size_t b = 0; b < t.bogie_count(); ++b) {
       const double mass = m.static_kg[b] * (1 + t.cars[b / kBogiesPerCar].rotating_mass_factor);
-      hold_floor_pa_[b] = std::min(t.max_cylinder_pressure_pa, bogie_pressure_pa(t.brake, bogie_friction(b), mass * decel));
+      hold_floor_pa_[b] = std::min(t.max_cylinder_pressure_pa, bogie_pressure_pa(t.brake, bogie_friction(b), mass * holding_decel));
     }
   }
   out_.status.holding_brake = holding_.holding();

@@ -54,8 +54,8 @@ class HoldingBrake {
   // Moving, the train slows at brake + gradient; at rest the brake must
   // give the gradient's pull: at least half, and a fifth more for its gain
   // (the pads, the load reading).
-  static constexpr double kHoldingShare = 0.6;
   static constexpr double kGainMargin = 1.2;
+  static constexpr double kHoldingShare = 0.5 * kGainMargin;
   // When the pressure is sent, ahead of the predicted rest.
   double lead_s(const Inputs& in) const noexcept;
   double rest_in_s_ = 0;    // at the deceleration it was held at: a train that creeps is held by then
