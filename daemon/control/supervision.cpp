@@ -124,26 +124,36 @@ void BogieSupervision::update(bool braking, bool emergency, std::size_t bogies, 
     // a burst hose) sooner, in proportion: at twice the band the time, at seven a sixth of it.
     const double ahead = measured_pa[b] - expected_[b], off = std::abs(ahead);
     // A bogie that closes on its model is following, only slower than it:
-    // on a step (an emergency) a pilot that fills towards the reservoir
-    // takes longer than the model's lag, and a slow cylinder more so; a fast
+    // on a step a pilot that fills towards the reservoir takes longer than
+    // the model's lag, and a slow cylinder more so; a fast
     // one is ahead of it, on its way to the target. A reading further than
     // the target by the band, on the model's way, is none of these: a
     // transducer stuck at 230 kPa read within the band of the model rising
     // to 250 kPa 1.2 s into a stop, before the time was up, and its bogie
     // filled to the reservoir and slid unreported.
-    // An emergency's step asks more than that pilot gives at the model's
-    // pace where it is near the reservoir: behind the model, a reading that
-    // rises towards its target as fast is following too (judged without it,
-    // a train whose emergency needs 550-600 kPa has a bogie failed in most).
+    // Behind the model, a reading that rises towards its target by as much is
+    // following too, however far it trails. In an emergency near the
+    // reservoir the pilot fills slower than the model's lag (judged without
+    // it, a train whose emergency needs 550-600 kPa has a bogie failed in
+    // most). Out of one, it rises at least as fast as the slowest relay valve
+    // still working would from there (its distance to the target over the
+    // dead time and kSlowestLag lags): a valve up to that much slower than
+    // the model trails a step or a ramp all the way (at 1.75 x, 19 of 40
+    // eight-car stops in adaptive had a bogie failed that was only slow),
+    // one slower still, or a cylinder that stops short, is failed.
     auto& past = past_off_[b][converge_head_];
     const bool beyond_target = ahead * asked > 0 && off > std::abs(asked) + c_.bogie_band_pa;
     const double still = targets_pa[b] - measured_pa[b];
     const bool behind = -ahead * still > 0 && off <= std::abs(still);
-    // The reading rose (or fell) by kClosingPa within 0.1 s, the way of `direction`.
-    const auto moved_towards = [&](double direction) {
-      return (measured_pa[b] - past_measured) * std::copysign(1.0, direction) >= kClosingPa;
+    // The reading rose (or fell) by by_pa, at least kClosingPa, within 0.1 s, the way of `direction`.
+    const auto moved_towards = [&](double direction, double by_pa = kClosingPa) {
+      return (measured_pa[b] - past_measured) * std::copysign(1.0, direction) >= std::max(kClosingPa, by_pa);
     };
-    const bool filling = emergency && behind && moved_towards(still);
+    const double slowest_pa =
+        emergency ? 0.0
+                  : std::abs(still) * static_cast<double>(kConvergeSlots) * dt_ /
+                        (c_.cylinder_dead_time_s + kSlowestLag * c_.cylinder_tau_s);
+    const bool filling = behind && moved_towards(still, slowest_pa);
     const bool closing = (off < past - kClosingPa && !beyond_target) || filling;
     // A cylinder there before its model (delivered_pa): leading on the way
     // to the target, once seen moving there, until the model has all but arrived.

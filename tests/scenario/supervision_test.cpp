@@ -4,9 +4,11 @@
 // must; a bogie that does not follow is failed and the others take over.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <string>
 
+#include "brake/config/gateway_config.hpp"
 #include "brake/control/brake_force.hpp"
 #include "brake/plant/campaign.hpp"
 #include "brake/plant/lockstep.hpp"
@@ -415,6 +417,32 @@ TEST(Supervision, BogiesFailedAsTooSlowRestartTheEstimatesInEveryMode) {
     EXPECT_FALSE(r.faults_raised & bp::fault_load_implausible) << int(mode);
     EXPECT_LE(r.metrics.stop_distance_error_pct, decel.metrics.stop_distance_error_pct + 0.5) << int(mode);
   }
+}
+
+// Relay valves slower than the cylinders' model, each bogie scattered about
+// the campaign's average (plant/campaigns/cylinder-model.toml: 0.6-1.75 x the
+// model's lag) on the eight-car train, in adaptive, whose correction sends
+// the build-up's and the hand-over's pressures sooner than decel does. A
+// reading behind the model that rises towards its target as fast as a valve
+// three times slower than the model would is following: no bogie that is not
+// faulty is failed (judged by the distance to the model alone, 38 were, in
+// 21 of the 240 stops, 36 of them at 1.75 x), and the faulty ones are found
+// as before (44 of 53, the same bogies as by the distance alone).
+TEST(Supervision, OnAnEightCarTrainWithSlowValvesOnlyFaultyBogiesAreFailed) {
+  const auto eight = brake::config::load_gateway_config(BRAKE_SOURCE_DIR "/plant/trains/eight-car-all-motor.toml");
+  auto c = bpl::load_campaign(BRAKE_SOURCE_DIR "/plant/campaigns/cylinder-model.toml", kScenarios, eight);
+  c.modes = {bc::Mode::adaptive};
+  const auto results = bpl::run_campaign(c, eight, 2);
+  int faulty = 0, found = 0;
+  for (std::size_t i = 0; i < c.runs(); ++i) {
+    const auto& r = results[i];
+    const auto lag = c.grid_text(0, c.grid_value(c.run(i), 0));
+    EXPECT_EQ(r.bogies_failed & ~r.bogies_faulty, 0) << lag << " x, seed " << c.run(i).seed;
+    faulty += std::popcount(r.bogies_faulty);
+    found += std::popcount(static_cast<std::uint16_t>(r.bogies_failed & r.bogies_faulty));
+  }
+  EXPECT_EQ(faulty, 53);
+  EXPECT_GE(found, 44);
 }
 
 // ---- the holding brake --------------------------------------------------------------

@@ -140,7 +140,7 @@ struct Bogies {
   void update(bool braking = true) { s.update(braking, emergency, 4, target, measured, have, dumping, wsp, backup); }
 };
 
-// An emergency step to target_pa: the bench's bogie unit, 1.2 times slower
+// An emergency's step to target_pa: the bench's bogie unit, 1.2 times slower
 // (the fleet's scatter is 0.2), fills its pilot towards the reservoir
 // (900 kPa, 1 s) and the cylinder follows it; bogie 2 is cut out. When each
 // was failed (-1: never), and how far the first trailed its model.
@@ -204,15 +204,49 @@ TEST(BogieSupervision, ASlowFillThatClosesOnTheModelIsNoFaultACutOutOnTheSameSte
 // largest pressure: near the reservoir the pilot fills slower still, and the
 // reading falls behind the model by more than the model closes. In emergency
 // a reading that rises towards its target at 50 kPa/s or more is following;
-// out of it (a step the model should have followed) it is failed. A cut-out
-// bogie is failed on it all the same.
+// out of it, one that rises as fast as a relay valve three times slower than
+// the model would from there, as this one does. A cut-out bogie on the same
+// step is failed all the same.
 TEST(BogieSupervision, AnEmergencyFillNearTheReservoirIsFollowingACutOutOnItIsNot) {
   for (const bool emergency : {true, false}) {
     const auto r = emergency_step(580e3, emergency);
-    EXPECT_EQ(r.failed_at < 0, emergency) << emergency;
+    EXPECT_LT(r.failed_at, 0) << emergency;
     EXPECT_GT(r.cut_out_failed_at, 0) << emergency;
     EXPECT_LT(r.cut_out_failed_at, 1.0) << emergency;
   }
+}
+
+// A service ramp of 200 kPa/s from 60 to 420 kPa (ED handing over to EP at
+// low speed). Bogie 0's relay valve is 2.5 times slower than the bench's: it
+// trails the model by up to 88 kPa, beyond the band, all along the ramp, and
+// is following (judged by its distance to the model alone, it was failed as
+// the ramp ended). Bogie 1 is as slow and leaks: it stops rising 100 kPa short
+// of the target, and is failed once it has stood there for the time. Bogie 2
+// is five times slower, slower than the slowest valve still working: it is
+// failed as the ramp ends, as it was by the distance alone.
+TEST(BogieSupervision, AValveSlowerThanTheModelFollowsARampOneThatStopsShortOrIsSlowerStillIsFailed) {
+  Bogies b;
+  Cylinder slow{.lag_s = 2.5 * 0.45}, leaking{.lag_s = 2.5 * 0.45}, slowest{.lag_s = 5 * 0.45}, bench;
+  double worst_trail = 0, short_since = -1, leak_failed_at = -1, slowest_failed_at = -1;
+  for (int k = 0; k < periods(10); ++k) {
+    const double t = k * kDt;
+    const double target = std::min(420e3, 60e3 + 200e3 * t);
+    b.target.fill(target);
+    b.measured = {slow.step(target, k), std::min(leaking.step(target, k), 320e3), slowest.step(target, k),
+                  bench.step(target, k)};
+    b.update();
+    worst_trail = std::max(worst_trail, b.s.expected_pa(0) - b.measured[0]);
+    if (short_since < 0 && b.measured[1] >= 320e3) short_since = t;
+    if (leak_failed_at < 0 && b.s.failed()[1]) leak_failed_at = t;
+    if (slowest_failed_at < 0 && b.s.failed()[2]) slowest_failed_at = t;
+    ASSERT_FALSE(b.s.failed()[0]) << t;
+    ASSERT_FALSE(b.s.failed()[3]) << t;
+  }
+  EXPECT_GT(worst_trail, 80e3);  // beyond the 50 kPa band
+  EXPECT_GT(leak_failed_at, short_since + 1.0);
+  EXPECT_LT(leak_failed_at, short_since + 3.0);
+  EXPECT_GT(slowest_failed_at, 0);
+  EXPECT_LT(slowest_failed_at, 2.5);
 }
 
 TEST(BogieSupervision, ACutOutALeakAndABackupAreFailedWsPDumpsAreNot) {

@@ -52,9 +52,12 @@ class DecelSupervision {
 // time and lag) for longer than the time, outside WSP activity, or that
 // reports its local backup for that time, is failed until the next release. Far beyond
 // the band the time shortens in proportion: n bands off, a (n - 1)th of it.
-// While it closes on the model (by 5 kPa in 0.1 s) the time stands still: a
-// slow fill that arrives is no fault, a cut-out or a leak does not close; nor
-// does a reading beyond its target, that the model only moves towards.
+// While it closes on the model (by 5 kPa in 0.1 s), or behind it rises
+// towards its target as fast as a valve kSlowestLag times slower than the
+// model would (in emergency, by 5 kPa in 0.1 s: the pilot's pace near the
+// reservoir), the time stands still: a slow fill that arrives is no fault, a
+// cut-out or a leak does not close, and stops short; nor does a reading
+// beyond its target, that the model only moves towards.
 // A reading back after longer than the dead time restarts the model from it.
 // A WSP dump empties the cylinder: a bogie whose reading does not fall in two
 // of its dumps reads something other than its cylinder (a transducer stuck),
@@ -97,6 +100,9 @@ class BogieSupervision {
   static constexpr std::size_t kConvergeSlots = 10;
   static constexpr double kClosingPa = 5e3;
   static constexpr double kLeadPa = 10e3;  // a lead on the model beyond the bogie units' hold band
+  // The slowest relay valve still working, in lags of the model: filling, the
+  // reading rises at least as fast as a cylinder that much slower would.
+  static constexpr double kSlowestLag = 3;
   std::array<std::array<double, kConvergeSlots>, kMaxBogies> past_off_{}, past_measured_{};
   std::size_t converge_head_ = 0;
   // A dump judged after this long: by then a cylinder at 30 kPa or more has
