@@ -125,22 +125,23 @@ void BogieSupervision::update(bool braking, bool emergency, std::size_t bogies, 
     const double ahead = measured_pa[b] - expected_[b], off = std::abs(ahead);
     // A bogie that closes on its model is following, only slower than it:
     // on a step a pilot that fills towards the reservoir takes longer than
-    // the model's lag, and a slow cylinder more so; a fast
-    // one is ahead of it, on its way to the target. A reading further than
+    // the model's lag, and a slow cylinder more so; a fast one is ahead of
+    // it, on its way to the target. A reading further than
     // the target by the band, on the model's way, is none of these: a
     // transducer stuck at 230 kPa read within the band of the model rising
     // to 250 kPa 1.2 s into a stop, before the time was up, and its bogie
     // filled to the reservoir and slid unreported.
-    // Behind the model, a reading that rises towards its target by as much is
-    // following too, however far it trails. In an emergency near the
-    // reservoir the pilot fills slower than the model's lag (judged without
-    // it, a train whose emergency needs 550-600 kPa has a bogie failed in
-    // most). Out of one, it rises at least as fast as the slowest relay valve
-    // still working would from there (its distance to the target over the
-    // dead time and kSlowestLag lags): a valve up to that much slower than
-    // the model trails a step or a ramp all the way (at 1.75 x, 19 of 40
-    // eight-car stops in adaptive had a bogie failed that was only slow),
-    // one slower still, or a cylinder that stops short, is failed.
+    // Behind the model, a reading that rises towards its target fast enough
+    // is following too, however far it trails. In an emergency, by
+    // kClosingPa in 0.1 s: near the reservoir the pilot fills slower than the
+    // model's lag (judged without it, a train whose emergency needs
+    // 550-600 kPa has a bogie failed in most). Out of one, as fast as the
+    // slowest relay valve still working would from there (its distance to
+    // the target over the dead time and kSlowestLag lags): a valve up to that
+    // much slower than the model trails a step or a ramp all the way (at
+    // 1.75 x, 19 of 40 eight-car stops in adaptive had a bogie failed that
+    // was only slow); one slower still, or a cylinder that stops short, is
+    // failed.
     auto& past = past_off_[b][converge_head_];
     const bool beyond_target = ahead * asked > 0 && off > std::abs(asked) + c_.bogie_band_pa;
     const double still = targets_pa[b] - measured_pa[b];
