@@ -51,7 +51,9 @@ BogieSupervision::BogieSupervision(const SupervisionConfig& config, double perio
     : c_(config),
       dt_(period_s),
       dead_periods_(std::min(kDelaySlots - 1, static_cast<std::size_t>(std::lround(config.cylinder_dead_time_s / period_s)))),
-      lag_gain_(1 - std::exp(-period_s / config.cylinder_tau_s)) {}
+      lag_gain_(1 - std::exp(-period_s / config.cylinder_tau_s)),
+      slowest_share_(static_cast<double>(kConvergeSlots) * period_s /
+                     (config.cylinder_dead_time_s + kSlowestLag * config.cylinder_tau_s)) {}
 
 void BogieSupervision::start_from(std::size_t bogie, double pressure_pa) noexcept {
   if (bogie >= kMaxBogies) return;
@@ -150,11 +152,7 @@ void BogieSupervision::update(bool braking, bool emergency, std::size_t bogies, 
     const auto moved_towards = [&](double direction, double by_pa = kClosingPa) {
       return (measured_pa[b] - past_measured) * std::copysign(1.0, direction) >= std::max(kClosingPa, by_pa);
     };
-    const double slowest_pa =
-        emergency ? 0.0
-                  : std::abs(still) * static_cast<double>(kConvergeSlots) * dt_ /
-                        (c_.cylinder_dead_time_s + kSlowestLag * c_.cylinder_tau_s);
-    const bool filling = behind && moved_towards(still, slowest_pa);
+    const bool filling = behind && moved_towards(still, emergency ? 0.0 : std::abs(still) * slowest_share_);
     const bool closing = (off < past - kClosingPa && !beyond_target) || filling;
     // A cylinder there before its model (delivered_pa): leading on the way
     // to the target, once seen moving there, until the model has all but arrived.

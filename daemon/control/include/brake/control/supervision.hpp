@@ -91,6 +91,8 @@ class BogieSupervision {
   double dt_;
   std::size_t dead_periods_;
   double lag_gain_;
+  // The share of its distance to the target that the slowest valve still working fills in 0.1 s (kSlowestLag).
+  double slowest_share_;
   std::array<std::array<double, kDelaySlots>, kMaxBogies> history_{};
   std::size_t head_ = 0;
   std::array<double, kMaxBogies> expected_{}, delivered_{}, settled_off_pa_{}, off_s_{};
