@@ -55,8 +55,9 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "brake-gatewayd: warning: %s: uds.secret_file: %s; UDS SecurityAccess will be unavailable\n",
                      config_file.c_str(), secret.problem.c_str());
     }
-    std::printf("%s: ok (%zu cars, interface %s, period %.0f ms)\n", config_file.c_str(),
-                config.control.train.car_count, config.interface.c_str(), config.control.control.period_s * 1e3);
+    const std::size_t cars = config.control.train.car_count;
+    std::printf("%s: ok (%zu car%s, interface %s, period %.0f ms)\n", config_file.c_str(), cars, cars == 1 ? "" : "s",
+                config.interface.c_str(), config.control.control.period_s * 1e3);
     return 0;
   }
 
