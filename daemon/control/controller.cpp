@@ -205,7 +205,6 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
     adaptive_held_ = {};
     adaptive_since_less_s_ = std::numeric_limits<double>::infinity();
     adaptive_trim_ = 0;
-    adaptive_mass_ratio_ = 1;
     return 0;
   }
   if (!usable) {
@@ -252,7 +251,6 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
     return adaptive_relearning_ ? adaptive_applied_ : 0.0;
   const double target = adaptive_target_;
   const GainDisturbance now = adaptive_.bounded(kGainMin, kGainMax, k.beta_limit_mps2);
-  adaptive_mass_ratio_ = 1 / now.gain;
   // The dead zone is on the estimate, not on the correction: the correction
   // follows the target by the held k and d (the target moves the cylinders
   // anyway). The held estimate moves when the new one asks for less force by
@@ -328,13 +326,12 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
 }
 
 // A bogie failed in this application was in both estimates' u at its
-// model's pressure until then, so what they learnt of k was partly the
-// bogie's. The mass estimate, a diagnosis, starts afresh (with every relay
-// valve five times slower than the model its k raised load_implausible on a
-// right load reading); adaptive's only where its k is no train's (outside
-// [1/2, 2]: bounded, it explained too little, d made up the rest, and the
-// train stopped 17 % long). Both start from k = 1 and the disturbance they
-// had; adaptive's correction holds until the new estimate is certain, and its
+// model's pressure (the mass estimate's: or its reading, where less) until
+// then, so what they learnt of k was partly the bogie's. The mass estimate,
+// a diagnosis, starts afresh; adaptive's only where its k is no train's
+// (outside [1/2, 2]: bounded, it explained too little, d made up the rest,
+// and the train stopped 17 % long). Both start from k = 1 and the
+// disturbance they had; adaptive's correction holds until the new estimate is certain, and its
 // trim stays. A believable estimate keeps learning: the shortfall it learnt
 // errs to more force, and restarted, a downhill's correction fell while it
 // relearnt (docs/control.md).
@@ -810,8 +807,8 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
                        ? std::min(commanded - target_decel_, target_ramp_mps3_ * k.adaptive_ep_lead_s)
                        : 0.0;
 
-  // u of the gain and disturbance estimate (a = k u + d), in every mode: the
-  // adaptive mode's, and the others' for the load's plausibility.
+  // u of the gain and disturbance estimates (a = k u + d): the adaptive
+  // mode's, and in every mode the load's plausibility's (mass_u).
   double ed_expected = 0;
   for (std::size_t c = 0; c < t.car_count; ++c) {
     ed_expected_n_[c] += (out_.ed_request_n[c] - ed_expected_n_[c]) * ed_lag_gain_;
@@ -833,16 +830,25 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   // Nor does a bogie whose WSP has dumped, until it has refilled (dead time
   // and three lags): the model does not know of the dump, and the refill
   // would read as a weak train.
-  double ep_expected = 0;
+  double ep_expected = 0, ep_read = 0;
   for (std::size_t b = 0; b < t.bogie_count(); ++b) {
     double pressure = bogie_supervision_.delivered_pa(b);
     if (failed[b]) pressure = std::min(pressure, failed_bogie_pressure_pa(in.bogies[b], b));
     else if (since_bogie_slide_s_[b] < refill_s_)
       pressure = std::min(pressure, finite_or(in.bogies[b].cylinder_pressure_pa, 0.0));
     ep_expected += bogie_force_n(t.brake, bogie_friction(b), pressure);
+    const double reading = in.bogies[b].pressure_valid ? finite_or(in.bogies[b].cylinder_pressure_pa, pressure) : pressure;
+    ep_read += bogie_force_n(t.brake, bogie_friction(b), std::min(pressure, reading));
   }
   const double u = (ep_expected + ed_expected) / m.equivalent_total_kg;
   const double ed_u = ed_expected / m.equivalent_total_kg;
+  // The load is judged by EP as above, or as the cylinder reads where that
+  // is less: the mass is a diagnosis, and a cylinder slower than the model,
+  // or leaking, is not a heavier train (by the model, with relay valves 1.75
+  // times slower than it, 10 of 40 paper trains in adaptive raised
+  // load_implausible on a right load reading). Not more: a transducer stuck
+  // high is no lighter train.
+  const double mass_u = (ep_read + ed_expected) / m.equivalent_total_kg;
 
   // The estimator runs whenever the train brakes (beta_hat shows in every mode);
   // the mode decides whether its output is applied.
@@ -892,9 +898,7 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   const bool corrected = since_initiation_s_ >= config_.supervision.decel_from_s + (delayed ? k.delay_s : 0.0);
   // The load is judged by the mass the loop implies, told from a gradient
   // (k from d): a downhill is no heavier train.
-  const double mass_ratio = k.mode == Mode::adaptive
-                                ? adaptive_mass_ratio_
-                                : implied_mass_ratio(braking && !emergency, usable, sliding, u, ed_u, span_s);
+  const double mass_ratio = implied_mass_ratio(braking && !emergency, usable, sliding, mass_u, ed_u, span_s);
   supervise(in, braking, emergency, watched, watched && corrected, finite_or(mass_ratio, 1.0));
   hold(in, braking, speed, speed_ok, u - ed_u, m);
   blend(in, braking, force, m, force_ratio, speed, speed_ok);

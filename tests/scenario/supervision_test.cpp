@@ -181,6 +181,30 @@ TEST(LoadPlausibility, AGradientIsNoMassAHeavyTrainIsOneOnAnyGradient) {
   }
 }
 
+// Relay valves slower than the cylinders' model (plant/campaigns/cylinder-model.toml:
+// 40 fleet trains at 0.6-1.75 x its lag, each bogie scattered about that)
+// on a right load reading. Judged by the model's pressures, what the
+// cylinders had not yet given read as a heavier train, and load_implausible
+// was raised in 14 of these stops (10 in adaptive, 4 in decel, at 1.5 and
+// 1.75 x); judged by the readings where they are behind, in none. A low
+// reading is still found (above), on these cylinders too.
+TEST(LoadPlausibility, RelayValvesSlowerThanTheModelAreNoHeavierTrain) {
+  auto c = bpl::load_campaign(BRAKE_SOURCE_DIR "/plant/campaigns/cylinder-model.toml", kScenarios, {});
+  c.modes = {bc::Mode::decel, bc::Mode::adaptive};
+  const auto results = bpl::run_campaign(c, {}, 2);
+  for (std::size_t i = 0; i < c.runs(); ++i)
+    EXPECT_FALSE(results[i].faults_raised & bp::fault_load_implausible)
+        << bc::mode_name(c.run(i).mode) << " " << c.grid_text(0, c.grid_value(c.run(i), 0)) << " x, seed "
+        << c.run(i).seed;
+  const auto heavy = bpl::parse_scenario(
+      "name = \"heavy-slow\"\n[train]\nload = \"AW3\"\nreported_load = \"AW0\"\ninitial_speed_kmh = 140\n"
+      "ed_enabled = true\n[sensors]\npressure_gain = 1.08\n[command]\nmode = \"service\"\n[actual]\n"
+      "cylinder_lag_factor = 1.75\n",
+      "heavy-slow.toml");
+  for (auto mode : {bc::Mode::decel, bc::Mode::adaptive})
+    EXPECT_TRUE(run(heavy, mode).faults_raised & bp::fault_load_implausible) << bc::mode_name(mode);
+}
+
 TEST(Supervision, DecelModeRaisesNoShortfallOrExcessOnThePapersRowsNominalRaisesExcessWhereItOverBrakes) {
   for (const char* name : {"table2-full-service-pneumatic", "table2-fast-blended", "friction-0.5", "friction-speed",
                            "uphill-25", "ramp-varying", "load-aw3-reported-aw0-actual", "pressure-sensor-5pct",
@@ -402,9 +426,9 @@ TEST(Supervision, ATransducerStuckLowThatDoesNotFallInTheDumpsIsFailedInEveryMod
 // model's pressures, and adaptive's learnt k = 0.1 from them; once u took the
 // readings d rose to 0.44 to explain the rest, the correction took force
 // away, and adaptive stopped 17 % long (decel, on nominal's targets, 5.8 %).
-// The mass implied by such a k raised load_implausible in every mode, though
-// the load reading was right. A bogie failed restarts the mass estimate, and
-// adaptive's where its k is no train's.
+// A bogie failed restarts adaptive's estimate where its k is no train's. The
+// mass estimate counts the readings where they are behind the model: no
+// mode raises load_implausible on the right load reading.
 TEST(Supervision, BogiesFailedAsTooSlowRestartTheEstimatesInEveryMode) {
   const auto s = bpl::parse_scenario(
       "name = \"slow-valves\"\n[train]\nload = \"AW3\"\ninitial_speed_kmh = 140\ned_enabled = true\n"

@@ -198,7 +198,6 @@ class Controller {
   double adaptive_drift_s_ = 0;      // how long the estimate has been off it by the inner band
   double adaptive_since_less_s_ = std::numeric_limits<double>::infinity();  // since it last moved to less force
   double adaptive_trim_ = 0;         // m/s^2: the integrated part of the correction
-  double adaptive_mass_ratio_ = 1;   // the mass the estimate brakes as over the reading's: 1/k, a gradient is in d
   bool adaptive_slid_ = false;       // an axle slid in this brake application
   double adaptive_slide_cap_ = 1e9;  // the correction when it first did, risen since
   bool adaptive_sliding_ = false;    // in the last period
