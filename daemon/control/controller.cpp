@@ -331,10 +331,10 @@ double Controller::adaptive_correction(bool braking, bool usable, bool sliding, 
 // a diagnosis, starts afresh; adaptive's only where its k is no train's
 // (outside [1/2, 2]: bounded, it explained too little, d made up the rest,
 // and the train stopped 17 % long). Both start from k = 1 and the
-// disturbance they had; adaptive's correction holds until the new estimate is certain, and its
-// trim stays. A believable estimate keeps learning: the shortfall it learnt
-// errs to more force, and restarted, a downhill's correction fell while it
-// relearnt (docs/control.md).
+// disturbance they had; adaptive's correction holds until the new estimate
+// is certain, and its trim stays. A believable estimate keeps learning: the
+// shortfall it learnt errs to more force, and restarted, a downhill's
+// correction fell while it relearnt (docs/control.md).
 void Controller::restart_estimates() noexcept {
   const double limit = config_.control.beta_limit_mps2;
   if (adaptive_running_ && !believable(adaptive_)) {
@@ -837,7 +837,8 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
     else if (since_bogie_slide_s_[b] < refill_s_)
       pressure = std::min(pressure, finite_or(in.bogies[b].cylinder_pressure_pa, 0.0));
     ep_expected += bogie_force_n(t.brake, bogie_friction(b), pressure);
-    const double reading = in.bogies[b].pressure_valid ? finite_or(in.bogies[b].cylinder_pressure_pa, pressure) : pressure;
+    const auto& bogie = in.bogies[b];
+    const double reading = bogie.pressure_valid ? finite_or(bogie.cylinder_pressure_pa, pressure) : pressure;
     ep_read += bogie_force_n(t.brake, bogie_friction(b), std::min(pressure, reading));
   }
   const double u = (ep_expected + ed_expected) / m.equivalent_total_kg;
