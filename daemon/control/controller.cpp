@@ -832,12 +832,12 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   // would read as a weak train.
   double ep_expected = 0, ep_read = 0;
   for (std::size_t b = 0; b < t.bogie_count(); ++b) {
-    double pressure = bogie_supervision_.delivered_pa(b);
-    if (failed[b]) pressure = std::min(pressure, failed_bogie_pressure_pa(in.bogies[b], b));
-    else if (since_bogie_slide_s_[b] < refill_s_)
-      pressure = std::min(pressure, finite_or(in.bogies[b].cylinder_pressure_pa, 0.0));
-    ep_expected += bogie_force_n(t.brake, bogie_friction(b), pressure);
     const auto& bogie = in.bogies[b];
+    double pressure = bogie_supervision_.delivered_pa(b);
+    if (failed[b]) pressure = std::min(pressure, failed_bogie_pressure_pa(bogie, b));
+    else if (since_bogie_slide_s_[b] < refill_s_)
+      pressure = std::min(pressure, finite_or(bogie.cylinder_pressure_pa, 0.0));
+    ep_expected += bogie_force_n(t.brake, bogie_friction(b), pressure);
     const double reading = bogie.pressure_valid ? finite_or(bogie.cylinder_pressure_pa, pressure) : pressure;
     ep_read += bogie_force_n(t.brake, bogie_friction(b), std::min(pressure, reading));
   }
@@ -845,8 +845,8 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   const double ed_u = ed_expected / m.equivalent_total_kg;
   // The load is judged by EP as above, or as the cylinder reads where that
   // is less: the mass is a diagnosis, and a cylinder slower than the model,
-  // or leaking, is not a heavier train (by the model, with relay valves 1.75
-  // times slower than it, 10 of 40 paper trains in adaptive raised
+  // or leaking, is not a heavier train (by the model, with relay valves 1.5
+  // and 1.75 times slower than it, 10 of 80 paper stops in adaptive raised
   // load_implausible on a right load reading). Not more: a transducer stuck
   // high is no lighter train.
   const double mass_u = (ep_read + ed_expected) / m.equivalent_total_kg;
