@@ -382,11 +382,16 @@ double Controller::pi_correction(bool braking, bool sliding, double target, doub
 }
 
 // The watchers of supervision.hpp, fed with this period's inputs and last period's targets.
-void Controller::supervise(const Inputs& in, bool braking, bool emergency, bool watched, bool corrected_watched,
-                           double mass_ratio) noexcept {
+void Controller::supervise(const Inputs& in, bool braking, bool emergency, bool watched, bool slide_watched,
+                           bool corrected_watched, double mass_ratio) noexcept {
   const auto& t = config_.train;
   auto& faults = out_.status.faults;
-  decel_supervision_.update(braking, watched, corrected_watched, target_decel_, reference_.decel_mps2());
+  // Through a slide only a shortfall (an excess is never watched there: the
+  // rail carries no more than it can), and what is measured is given the
+  // benefit of its resolution.
+  decel_supervision_.update(
+      braking, watched || slide_watched, corrected_watched, target_decel_,
+      watched ? reference_.decel_mps2() : sliding_decel_.decel_mps2() + SlidingDeceleration::kResolutionMps2);
   std::array<double, kMaxBogies> measured{};
   std::bitset<kMaxBogies> have, dumping, wsp, backup;
   for (std::size_t b = 0; b < t.bogie_count(); ++b) {
@@ -893,14 +898,17 @@ const Outputs& Controller::step(const Inputs& in) noexcept {
   // Watched from the build-up; the correction of decel and pi once it has
   // reached the rail after their delay (what they do in it is by design). In
   // emergency no mode corrects: all are judged alike.
-  const bool watched = braking && since_initiation_s_ >= config_.supervision.decel_from_s && speed_ok &&
-                       speed >= config_.supervision.min_speed_mps && !sliding;
+  const bool watchable = braking && since_initiation_s_ >= config_.supervision.decel_from_s && speed_ok &&
+                         speed >= config_.supervision.min_speed_mps;
+  const bool watched = watchable && !sliding;
+  sliding_decel_.update(braking, speed_ok && reference_.tracking(), speed, target_decel_, dt_);
   const bool delayed = (k.mode == Mode::decel || k.mode == Mode::pi) && !emergency;
   const bool corrected = since_initiation_s_ >= config_.supervision.decel_from_s + (delayed ? k.delay_s : 0.0);
   // The load is judged by the mass the loop implies, told from a gradient
   // (k from d): a downhill is no heavier train.
   const double mass_ratio = implied_mass_ratio(braking && !emergency, usable, sliding, mass_u, ed_u, span_s);
-  supervise(in, braking, emergency, watched, watched && corrected, finite_or(mass_ratio, 1.0));
+  supervise(in, braking, emergency, watched, watchable && sliding && sliding_decel_.known(), watched && corrected,
+            finite_or(mass_ratio, 1.0));
   hold(in, braking, speed, speed_ok, u - ed_u, m);
   blend(in, braking, force, m, force_ratio, speed, speed_ok);
 

@@ -20,7 +20,7 @@ void DecelSupervision::update(bool braking, bool watched, bool excess_watched, d
     shortfall_ = excess_ = false;
     return;
   }
-  if (!watched) return;  // hold what was found: a slide or the last metres say nothing new
+  if (!watched) return;  // hold what was found: a slide not measured, or the last metres, say nothing new
   excess_periods_ = excess_watched ? excess_periods_ + 1 : 0;
   open_sum_ += measured_mps2 - target_mps2;
   open_target_sum_ += target_mps2;
@@ -45,6 +45,62 @@ void DecelSupervision::update(bool braking, bool watched, bool excess_watched, d
   if (error_ > margin && excess_periods_ >= blocks_ * block_periods_) excess_ = true;
   within_blocks_ = std::abs(error_) <= margin ? within_blocks_ + 1 : 0;
   if (within_blocks_ >= window_blocks_) shortfall_ = excess_ = false;
+}
+
+void SlidingDeceleration::update(bool braking, bool tracking, double speed_mps, double target_mps2,
+                                 double dt_s) noexcept {
+  if (!braking) {
+    *this = {};
+    return;
+  }
+  time_s_ += dt_s;
+  target_mps2_ = target_mps2;
+  if (time_s_ >= slot_end_s_) {
+    now_ = (now_ + 1) % kSlots;
+    slots_[now_] = {};
+    slot_end_s_ += kSlotS;
+  }
+  if (!tracking) {
+    recent_count_ = 0;
+    return;
+  }
+  constexpr double kRecentEveryS = kSteadyS / (kRecent - 1);
+  if (recent_count_ == 0 || time_s_ - recent_[recent_newest_].time_s >= kRecentEveryS * (1 - 1e-9)) {
+    recent_newest_ = (recent_newest_ + 1) % kRecent;
+    recent_[recent_newest_] = {time_s_, speed_mps, true};
+    recent_count_ = std::min(recent_count_ + 1, kRecent);
+  }
+  if (recent_count_ < kRecent) return;  // not tracked for kSteadyS yet
+  const Instant& then = recent_[(recent_newest_ + 1) % kRecent];
+  const double fall_mps2 = (then.speed_mps - speed_mps) / (time_s_ - then.time_s);
+  if (fall_mps2 < 0 || fall_mps2 > target_mps2 + kCreepingMps2) return;
+  const Instant here{time_s_, speed_mps, true};
+  if (auto& kept = slots_[now_]; !kept.tracked || above_line(here) > above_line(kept)) kept = here;
+}
+
+const SlidingDeceleration::Instant* SlidingDeceleration::newer() const noexcept {
+  const Instant* best = nullptr;
+  for (std::size_t back = 0; back < 3; ++back) {
+    const auto& i = slots_[(now_ + kSlots - back) % kSlots];
+    if (i.tracked && (!best || above_line(i) > above_line(*best))) best = &i;
+  }
+  return best;
+}
+
+const SlidingDeceleration::Instant* SlidingDeceleration::older() const noexcept {
+  const Instant* n = newer();
+  if (!n) return nullptr;
+  const Instant* best = nullptr;
+  for (const auto& i : slots_)
+    if (i.tracked && i.time_s <= n->time_s - 0.5 * kSpanS && (!best || above_line(i) > above_line(*best))) best = &i;
+  return best;
+}
+
+double SlidingDeceleration::decel_mps2() const noexcept {
+  const Instant* o = older();
+  if (!o) return 0;
+  const Instant* n = newer();
+  return (o->speed_mps - n->speed_mps) / (n->time_s - o->time_s);
 }
 
 BogieSupervision::BogieSupervision(const SupervisionConfig& config, double period_s) noexcept

@@ -293,6 +293,35 @@ mode = "service"
   }
 }
 
+// Rail at 0.07 under the model's pads: every mode brakes at what the rail
+// carries, a little over 0.4 m/s^2 against a target of 0.9-1.1, its axles
+// sliding nearly all the stop, which is 90 % long. Not watched in a slide,
+// no mode reported it; judged through the slides by the reference speed
+// between WSP dumps, every one does. On rail at 0.11, 20 per mille up, the
+// train slides for 17-28 s and stops within 3.3 % of the ideal: no mode
+// reports it short.
+TEST(Supervision, ATrainShortOnRailThatSlidesAllTheStopIsReportedOneThatSlidesOnTargetIsNot) {
+  const auto poor_rail = [](double mu, int gradient_per_mille, unsigned seed) {
+    char buf[512];
+    std::snprintf(buf, sizeof buf,
+                  "name = \"poor-rail\"\n[train]\nload = \"AW3\"\ninitial_speed_kmh = 140\ned_enabled = true\n"
+                  "[command]\nmode = \"service\"\nlevel = 100\n[adhesion]\nmu = %g\n[friction]\nconstant = 0.35\n"
+                  "[track]\ngradient_per_mille = %d\n[sensors]\nseed = %u\n",
+                  mu, gradient_per_mille, seed);
+    return bpl::parse_scenario(buf, "poor-rail.toml");
+  };
+  for (unsigned seed = 1; seed <= 3; ++seed)
+    for (auto mode : {bc::Mode::nominal, bc::Mode::decel, bc::Mode::adaptive}) {
+      const auto slides = run(poor_rail(0.07, 0, seed), mode);
+      EXPECT_GT(slides.metrics.stop_distance_error_pct, 80) << bc::mode_name(mode) << seed;
+      EXPECT_TRUE(slides.faults_raised & bp::fault_decel_shortfall) << bc::mode_name(mode) << seed;
+      const auto holds = run(poor_rail(0.11, 20, seed), mode);
+      EXPECT_GT(holds.metrics.slide_time_s, 15) << bc::mode_name(mode) << seed;
+      EXPECT_LT(holds.metrics.stop_distance_error_pct, 4) << bc::mode_name(mode) << seed;
+      EXPECT_FALSE(holds.faults_raised & bp::fault_decel_shortfall) << bc::mode_name(mode) << seed;
+    }
+}
+
 // From 42 km/h on 32 per mille down, decel and pi brake 0.3 short for their
 // uncorrected 4 s and stop a quarter long: the train is told. The adaptive
 // mode corrects from the build-up and stops 7 % long, short for none of its windows.

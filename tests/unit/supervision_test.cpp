@@ -171,6 +171,78 @@ EmergencyStep emergency_step(double target_pa, bool emergency) {
 
 }  // namespace
 
+// Through WSP cycling the reference speed is a rolling axle's only between
+// dumps, and even then that axle creeps behind the train; in a dump it is
+// carried on at its limit. A train decelerating at 0.5 m/s^2 against a
+// target of 1.0: every second the axles creep 0.4 m/s behind it over 0.3 s
+// (still tracked), then the reference falls at its 2 m/s^2 limit for 0.3 s
+// (not tracked), and snaps back to an axle regaining the train's speed from
+// 0.6 m/s below (tracked, rising). What is taken is the train's 0.5, within
+// the 0.05 the reference's tolerance allows; its derivative would say
+// anything from -2 to 2. Known nine periods in ten.
+TEST(SlidingDeceleration, ThroughWspCyclingItIsTheTrainsDecelerationNotTheCreepNorTheDumps) {
+  bc::SlidingDeceleration d;
+  double train = 30, reference = train, worst = 0;
+  int known = 0, judged = 0;
+  for (int k = 0; k < periods(20); ++k) {
+    const double t = k * kDt, phase = std::fmod(t, 1.0);
+    train -= 0.5 * kDt;
+    bool tracking = true;
+    if (phase < 0.3) {
+      reference = train;  // rolling
+    } else if (phase < 0.6) {
+      reference = train - 0.4 * (phase - 0.3) / 0.3;  // creeping away, tracked
+    } else if (phase < 0.9) {
+      reference -= 2.0 * kDt;  // carried on at its limit through the dump
+      tracking = false;
+    } else {
+      reference = train - 0.6 * (1.0 - phase) / 0.1;  // regaining the train's speed
+    }
+    d.update(true, tracking, reference, 1.0, kDt);
+    if (t >= 3) {
+      ++judged;
+      if (d.known()) {
+        ++known;
+        worst = std::max(worst, std::abs(d.decel_mps2() - 0.5));
+      }
+    }
+  }
+  EXPECT_GT(known, 0.9 * judged);
+  EXPECT_LT(worst, 0.05);
+}
+
+// A slide of every axle: the reference falls at its limit towards a wheel
+// 5 m/s below the train, meets it as the wheel spins up again, and tracks it
+// for 0.2 s while it rises; the train meanwhile brakes at 0.9 as asked.
+// Taken, that wheel would read as a train braking at -1.4 m/s^2. Not known
+// at first, nor after release.
+TEST(SlidingDeceleration, AWheelSpinningUpFromADeepSlideIsNotTheTrain) {
+  bc::SlidingDeceleration d;
+  EXPECT_FALSE(d.known());
+  double train = 30, reference = train, lowest = 10;
+  for (int k = 0; k < periods(12); ++k) {
+    const double t = k * kDt;
+    train -= 0.9 * kDt;
+    bool tracking = true;
+    if (t < 3 || t >= 6.5) {
+      reference = train;
+    } else if (t < 6) {
+      reference = std::max(reference - 2.0 * kDt, train - 5.0 + (t - 3) * 0.1);
+      tracking = false;
+    } else if (t < 6.2) {
+      reference += 1.0 * kDt;  // the wheel regaining speed, tracked
+    } else {
+      reference += (train - reference) * 0.2;  // catching up at the reference's rate, not tracked
+      tracking = false;
+    }
+    d.update(true, tracking, reference, 0.9, kDt);
+    if (d.known()) lowest = std::min(lowest, d.decel_mps2());
+  }
+  EXPECT_NEAR(lowest, 0.9, 0.05);
+  d.update(false, true, 0, 0, kDt);
+  EXPECT_FALSE(d.known());
+}
+
 TEST(BogieSupervision, ABogieThatFollowsThroughAStepAndARampIsNeverFailed) {
   Bogies b;
   Cylinder cylinder;

@@ -121,10 +121,11 @@ class Controller {
   };
   Masses masses(const Inputs& in, Faults& faults) const noexcept;
   double commanded_decel(const CommandInput& cmd, double speed) const noexcept;
-  // watched: the deceleration is judged; corrected_watched: and a correction
-  // the mode makes (decel and pi after their delay) has reached the rail.
-  void supervise(const Inputs& in, bool braking, bool emergency, bool watched, bool corrected_watched,
-                 double mass_ratio) noexcept;
+  // watched: the deceleration is judged, no axle sliding; slide_watched: it is
+  // judged through a slide (SlidingDeceleration); corrected_watched: watched,
+  // and a correction the mode makes (decel and pi after their delay) has reached the rail.
+  void supervise(const Inputs& in, bool braking, bool emergency, bool watched, bool slide_watched,
+                 bool corrected_watched, double mass_ratio) noexcept;
   // friction_decel: what the friction brake applied gives the train (u without ED).
   void hold(const Inputs& in, bool braking, double speed, bool speed_ok, double friction_decel,
             const Masses& m) noexcept;
@@ -151,6 +152,7 @@ class Controller {
   ReferenceSpeed reference_;
   WheelCalibration wheels_;
   DecelSupervision decel_supervision_;
+  SlidingDeceleration sliding_decel_;
   BogieSupervision bogie_supervision_;
   LoadPlausibility load_plausibility_;
   HoldingBrake holding_;

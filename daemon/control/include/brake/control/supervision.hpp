@@ -13,7 +13,8 @@ namespace brake::control {
 // The train decelerating less (shortfall) or more (excess) than its target by
 // more than the margin (a fraction of the target, bounded), on average over
 // the last `decel_time_s` it was watched: braking, past the build-up, above
-// the speed where deceleration can be measured, no axle sliding. An excess
+// the speed where deceleration can be measured, no axle sliding (through a
+// slide the controller watches for a shortfall by SlidingDeceleration). An excess
 // only over a window wholly `excess_watched`: decel and pi over-brake by
 // design in their delay, but a train short in it is short. Judged on the
 // window's mean, not period by period: the measured deceleration of phonic
@@ -45,6 +46,54 @@ class DecelSupervision {
   std::size_t excess_periods_ = 0;           // watched for an excess in a row
   bool shortfall_ = false, excess_ = false;
   double error_ = 0;
+};
+
+// The train's deceleration while an axle slides, for the shortfall: the
+// reference speed's fall over some seconds, between instants when it was a
+// rolling axle's. In a slide the reference is carried on at its limits or
+// catches up after one, and its derivative says nothing; between WSP dumps
+// the axles roll again, and the reference is then the train's speed less the
+// axle's creep. An instant counts once the reference has tracked for
+// kSteadyS and fallen meanwhile as a train can: not rising (after a slide of
+// every axle it meets a wheel spinning up, 5 m/s below the train on one car
+// at 0.11), nor faster than the target by kCreepingMps2 (an axle creeping
+// into its next slide, 0.5 m/s behind the train before it is flagged). A
+// braked axle is never faster than the train, so of each half second the
+// instant kept is the one highest above a line falling at the target (the
+// least creep); the fall is taken from the highest of the last 1.5 s to the
+// highest at least half of kSpanS before it. Within some 0.1 m/s of the train
+// at either end: kResolutionMps2. Rail that slides all through a stop would
+// otherwise leave a train braking at a third of its target unreported.
+class SlidingDeceleration {
+ public:
+  static constexpr double kSpanS = 4.0;
+  static constexpr double kSteadyS = 0.15;
+  static constexpr double kCreepingMps2 = 0.3;
+  static constexpr double kResolutionMps2 = 0.05;
+  void update(bool braking, bool tracking, double speed_mps, double target_mps2, double dt_s) noexcept;
+  bool known() const noexcept { return older() != nullptr; }
+  double decel_mps2() const noexcept;  // 0 while not known
+
+ private:
+  struct Instant {
+    double time_s = 0, speed_mps = 0;
+    bool tracked = false;
+  };
+  // The span in slots of half a second and the one being filled, each with
+  // its instant highest above the line.
+  static constexpr std::size_t kSlots = 9;
+  static constexpr double kSlotS = kSpanS / (kSlots - 1);
+  // The reference over the last kSteadyS it tracked, an eighth of it apart.
+  static constexpr std::size_t kRecent = 9;
+  double above_line(const Instant& i) const noexcept { return i.speed_mps + target_mps2_ * i.time_s; }
+  const Instant* newer() const noexcept;
+  const Instant* older() const noexcept;
+  std::array<Instant, kSlots> slots_{};
+  std::size_t now_ = 0;  // the slot being filled
+  double time_s_ = 0, slot_end_s_ = kSlotS;
+  double target_mps2_ = 0;
+  std::array<Instant, kRecent> recent_{};
+  std::size_t recent_newest_ = 0, recent_count_ = 0;
 };
 
 // A bogie whose measured pressure stays further than the band from what its
