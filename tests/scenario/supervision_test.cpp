@@ -295,9 +295,9 @@ mode = "service"
 
 // Rail at 0.07 under the model's pads: every mode brakes at what the rail
 // carries, a little over 0.4 m/s^2 against a target of 0.9-1.1, its axles
-// sliding nearly all the stop, which is 90 % long. Not watched in a slide,
-// no mode reported it; judged through the slides by the reference speed
-// between WSP dumps, every one does. On rail at 0.11, 20 per mille up, the
+// sliding nearly all the stop, which is 90 % long. Judged only outside
+// slides, no mode would report it; judged through them by the reference
+// speed between WSP dumps, every one does. On rail at 0.11, 20 per mille up, the
 // train slides for 17-28 s and stops within 3.3 % of the ideal: no mode
 // reports it short.
 TEST(Supervision, ATrainShortOnRailThatSlidesAllTheStopIsReportedOneThatSlidesOnTargetIsNot) {
