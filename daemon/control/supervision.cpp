@@ -47,6 +47,10 @@ void DecelSupervision::update(bool braking, bool watched, bool excess_watched, d
   if (within_blocks_ >= window_blocks_) shortfall_ = excess_ = false;
 }
 
+namespace {
+double above_line(double time_s, double speed_mps, double target_mps2) { return speed_mps + target_mps2 * time_s; }
+}  // namespace
+
 void SlidingDeceleration::update(bool braking, bool tracking, double speed_mps, double target_mps2,
                                  double dt_s) noexcept {
   if (!braking) {
@@ -54,53 +58,47 @@ void SlidingDeceleration::update(bool braking, bool tracking, double speed_mps, 
     return;
   }
   time_s_ += dt_s;
-  target_mps2_ = target_mps2;
   if (time_s_ >= slot_end_s_) {
     now_ = (now_ + 1) % kSlots;
     slots_[now_] = {};
     slot_end_s_ += kSlotS;
   }
-  if (!tracking) {
-    recent_count_ = 0;
-    return;
-  }
+  if (!tracking) recent_count_ = 0;
   constexpr double kRecentEveryS = kSteadyS / (kRecent - 1);
-  if (recent_count_ == 0 || time_s_ - recent_[recent_newest_].time_s >= kRecentEveryS * (1 - 1e-9)) {
+  if (tracking && (recent_count_ == 0 || time_s_ - recent_[recent_newest_].time_s >= kRecentEveryS * (1 - 1e-9))) {
     recent_newest_ = (recent_newest_ + 1) % kRecent;
     recent_[recent_newest_] = {time_s_, speed_mps, true};
     recent_count_ = std::min(recent_count_ + 1, kRecent);
   }
-  if (recent_count_ < kRecent) return;  // not tracked for kSteadyS yet
-  const Instant& then = recent_[(recent_newest_ + 1) % kRecent];
-  const double fall_mps2 = (then.speed_mps - speed_mps) / (time_s_ - then.time_s);
-  if (fall_mps2 < 0 || fall_mps2 > target_mps2 + kCreepingMps2) return;
-  const Instant here{time_s_, speed_mps, true};
-  if (auto& kept = slots_[now_]; !kept.tracked || above_line(here) > above_line(kept)) kept = here;
+  if (recent_count_ == kRecent) {  // tracked for kSteadyS
+    const Instant& then = recent_[(recent_newest_ + 1) % kRecent];
+    const double fall_mps2 = (then.speed_mps - speed_mps) / (time_s_ - then.time_s);
+    auto& kept = slots_[now_];
+    if (fall_mps2 >= 0 && fall_mps2 <= target_mps2 + kCreepingMps2 &&
+        (!kept.tracked || above_line(time_s_, speed_mps, target_mps2) >
+                              above_line(kept.time_s, kept.speed_mps, target_mps2)))
+      kept = {time_s_, speed_mps, true};
+  }
+  // The newer end: the last 1.5 s, the slot being filled and the two before it.
+  const Instant* newer = highest(slot_end_s_ - 3 * kSlotS, time_s_, target_mps2);
+  const Instant* older = newer ? highest(-1, newer->time_s - 0.5 * kSpanS, target_mps2) : nullptr;
+  known_ = older != nullptr;
+  decel_mps2_ = known_ ? (older->speed_mps - newer->speed_mps) / (newer->time_s - older->time_s) : 0.0;
 }
 
-const SlidingDeceleration::Instant* SlidingDeceleration::newer() const noexcept {
+const SlidingDeceleration::Instant* SlidingDeceleration::highest(double from_s, double to_s,
+                                                                 double target_mps2) const noexcept {
   const Instant* best = nullptr;
-  for (std::size_t back = 0; back < 3; ++back) {
-    const auto& i = slots_[(now_ + kSlots - back) % kSlots];
-    if (i.tracked && (!best || above_line(i) > above_line(*best))) best = &i;
+  double best_above = 0;
+  for (const auto& i : slots_) {
+    if (!i.tracked || i.time_s < from_s || i.time_s > to_s) continue;
+    const double above = above_line(i.time_s, i.speed_mps, target_mps2);
+    if (!best || above > best_above) {
+      best = &i;
+      best_above = above;
+    }
   }
   return best;
-}
-
-const SlidingDeceleration::Instant* SlidingDeceleration::older() const noexcept {
-  const Instant* n = newer();
-  if (!n) return nullptr;
-  const Instant* best = nullptr;
-  for (const auto& i : slots_)
-    if (i.tracked && i.time_s <= n->time_s - 0.5 * kSpanS && (!best || above_line(i) > above_line(*best))) best = &i;
-  return best;
-}
-
-double SlidingDeceleration::decel_mps2() const noexcept {
-  const Instant* o = older();
-  if (!o) return 0;
-  const Instant* n = newer();
-  return (o->speed_mps - n->speed_mps) / (n->time_s - o->time_s);
 }
 
 BogieSupervision::BogieSupervision(const SupervisionConfig& config, double period_s) noexcept

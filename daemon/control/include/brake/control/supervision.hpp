@@ -71,8 +71,8 @@ class SlidingDeceleration {
   static constexpr double kCreepingMps2 = 0.3;
   static constexpr double kResolutionMps2 = 0.05;
   void update(bool braking, bool tracking, double speed_mps, double target_mps2, double dt_s) noexcept;
-  bool known() const noexcept { return older() != nullptr; }
-  double decel_mps2() const noexcept;  // 0 while not known
+  bool known() const noexcept { return known_; }
+  double decel_mps2() const noexcept { return decel_mps2_; }  // 0 while not known
 
  private:
   struct Instant {
@@ -85,15 +85,15 @@ class SlidingDeceleration {
   static constexpr double kSlotS = kSpanS / (kSlots - 1);
   // The reference over the last kSteadyS it tracked, an eighth of it apart.
   static constexpr std::size_t kRecent = 9;
-  double above_line(const Instant& i) const noexcept { return i.speed_mps + target_mps2_ * i.time_s; }
-  const Instant* newer() const noexcept;
-  const Instant* older() const noexcept;
+  // Of the instants kept from `from_s` to `to_s`, the highest above the line.
+  const Instant* highest(double from_s, double to_s, double target_mps2) const noexcept;
   std::array<Instant, kSlots> slots_{};
   std::size_t now_ = 0;  // the slot being filled
   double time_s_ = 0, slot_end_s_ = kSlotS;
-  double target_mps2_ = 0;
   std::array<Instant, kRecent> recent_{};
   std::size_t recent_newest_ = 0, recent_count_ = 0;
+  bool known_ = false;
+  double decel_mps2_ = 0;
 };
 
 // A bogie whose measured pressure stays further than the band from what its
